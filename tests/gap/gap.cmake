@@ -1,6 +1,6 @@
 # weft-gap: campaign reading, extractors, run cache and resumption, diagnosis on the analytic
 # stand-in (all fast; the solver runs use tiny decks).
-foreach(t campaign extract cache diagnose selftest)
+foreach(t campaign extract cache diagnose selftest report)
   weft_add_test(NAME test_gap_${t} LABEL gap SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_gap_${t}.cpp
                 LIBS weft-gap-lib)
 endforeach()
@@ -9,3 +9,12 @@ add_dependencies(test_gap_cache weft weft-gap)
 weft_add_test(NAME test_gap_selftest_long LABEL long
               SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_gap_selftest_long.cpp LIBS weft-gap-lib)
 add_dependencies(test_gap_selftest_long weft)
+# mpirun -n 2 against the serial run: only where weft-gap is built with MPI.
+get_property(_gap_mpi GLOBAL PROPERTY WEFT_GAP_MPI)
+get_property(_gap_mpiexec GLOBAL PROPERTY WEFT_GAP_MPIEXEC)
+if(_gap_mpi AND _gap_mpiexec)
+  weft_add_test(NAME test_gap_mpi LABEL gap SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_gap_mpi.cpp
+                LIBS weft-gap-lib)
+  target_compile_definitions(test_gap_mpi PRIVATE WEFT_GAP_MPIEXEC="${_gap_mpiexec}")
+  add_dependencies(test_gap_mpi weft weft-gap)
+endif()

@@ -15,7 +15,9 @@
 
 #include "campaign.h"
 #include "diagnose.h"
+#include "jobs.h"
 #include "model.h"
+#include "mpi_runner.h"
 #include "report.h"
 #include "selftest.h"
 
@@ -56,8 +58,14 @@ void print_catalogue(const Campaign& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  MpiRanks mpi(argc, argv);
   CLI::App app{"weft-gap: sim-to-real gap diagnosis over a campaign of weft runs"};
   app.require_subcommand(1);
+  app.footer(MpiRanks::built()
+                 ? "MPI: `mpirun -n N weft-gap run|diagnose|synth|selftest CAMPAIGN` spreads the solver runs over "
+                   "N ranks ([run] workers at a time on each, rank 0 included); rank 0 alone writes the cache."
+                 : "MPI: this weft-gap was built without MPI, so it cannot run as more than one rank "
+                   "(rebuild with Open MPI installed for `mpirun -n N weft-gap ...`).");
   std::string file, weft = default_weft(), json_out, html_out;
   int workers = 0;
   long long max_new = -1;
@@ -108,6 +116,12 @@ int main(int argc, char** argv) {
   self->add_option("--json", json_out, "write the JSON report here");
   CLI11_PARSE(app, argc, argv);
 
+  if (!MpiRanks::built() && MpiRanks::launcher_size() > 1) {
+    // N copies of a serial campaign would run every case N times and race on the cache.
+    std::cerr << "error: started as one of " << MpiRanks::launcher_size()
+              << " MPI ranks, but this weft-gap was built without MPI (see --help)\n";
+    return 1;
+  }
   try {
     Campaign c = load_campaign(file, measured);
     if (workers > 0) c.settings.workers = workers;
@@ -125,8 +139,18 @@ int main(int argc, char** argv) {
       print_catalogue(c);
       return 0;
     }
+    if (mpi.size() > 1 && mpi.rank() != 0) {
+      // A serving rank: it runs what rank 0 hands out and never opens the cache.
+      if (*check) return 0;
+      LocalPool pool(weft, c.settings.threads, c.settings.timeout_s, c.observables);
+      mpi.serve(pool, c.settings.workers);
+      return 0;
+    }
     auto model = make_model(c, weft);
-    if (auto* sm = dynamic_cast<SolverModel*>(model.get())) sm->max_new_runs = max_new;
+    if (auto* sm = dynamic_cast<SolverModel*>(model.get())) {
+      sm->max_new_runs = max_new;
+      if (mpi.size() > 1) sm->mpi = &mpi;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     if (*synth) {
       std::map<std::string, double> truth, rel;
@@ -199,8 +223,9 @@ int main(int argc, char** argv) {
         }
         std::printf("\n");
       }
-      std::printf("runs: %lld made, %lld from the cache, %lld failed; %.1f s of solver time\n",
-                  model->stats().made, model->stats().cached, model->stats().failed, model->stats().wall_s);
+      std::printf("runs: %lld made, %lld from the cache, %lld failed; %.1f s of solver time; %d rank(s)\n",
+                  model->stats().made, model->stats().cached, model->stats().failed, model->stats().wall_s,
+                  mpi.size());
       return 0;
     }
     if (*self) {

@@ -13,6 +13,8 @@
 
 namespace weft::gap {
 
+class MpiRanks;
+
 struct Setting {
   int case_index = 0;
   std::map<std::string, double> params;         // every *PARAMETER value the run sets
@@ -65,6 +67,9 @@ class SolverModel : public GapModel {
   const std::string& solver_id() const { return solver_id_; }
   // Stops after this many new runs (tests of resumption); -1: no limit.
   long long max_new_runs = -1;
+  // Rank 0 of several MPI ranks: missing runs are spread over the ranks (mpi_runner.h); null or
+  // one rank: they run here, `[run] workers` at a time.
+  MpiRanks* mpi = nullptr;
 
  private:
   const Campaign& c_;

@@ -1,5 +1,7 @@
 #include "report.h"
 
+#include "svg.h"
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -12,11 +14,7 @@ std::string fmt(const char* f, double v) {
   std::snprintf(b, sizeof b, f, v);
   return b;
 }
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char ch : s) o += ch == '<' ? "&lt;" : ch == '>' ? "&gt;" : ch == '&' ? "&amp;" : std::string(1, ch);
-  return o;
-}
+std::string esc(const std::string& s) { return xml_escape(s); }
 }  // namespace
 
 std::string summary_text(const Campaign& c, const DiagnosisResult& r) {
@@ -82,42 +80,75 @@ std::string summary_text(const Campaign& c, const DiagnosisResult& r) {
 
 std::string report_html(const Campaign& c, const DiagnosisResult& r) {
   const auto& j = r.report;
+  const auto& v = j["verdict"];
   std::ostringstream h;
-  h << "<!doctype html><html><head><meta charset='utf-8'><title>weft-gap: " << esc(c.name)
-    << "</title><style>body{font-family:sans-serif;max-width:60em}td,th{padding:2px 8px;text-align:right}"
-       "th{background:#eee}</style></head><body>";
-  h << "<h1>" << esc(c.name) << "</h1><h2>Verdict: " << esc(j["verdict"]["kind"].get<std::string>());
-  if (j["verdict"].contains("effects"))
-    for (const auto& e : j["verdict"]["effects"]) h << " " << esc(e.get<std::string>());
-  h << "</h2><pre>" << esc(summary_text(c, r)) << "</pre>";
-  // Gap map: one bar per measured value, z = (sim - meas) / u_val, lines at +-2.
-  const auto& g = j["gap_map"];
-  const int w = 18, H = 240;
-  h << "<h3>Where: z = (S - D) / u_val at the calibrated baseline</h3><svg width='"
-    << (g.size() * w + 60) << "' height='" << H + 120 << "'>";
-  auto y = [&](double z) { return H / 2.0 - std::clamp(z, -6.0, 6.0) * H / 12.0; };
-  h << "<line x1='40' x2='" << g.size() * w + 40 << "' y1='" << y(0) << "' y2='" << y(0) << "' stroke='black'/>";
-  for (double z : {-2.0, 2.0})
-    h << "<line x1='40' x2='" << g.size() * w + 40 << "' y1='" << y(z) << "' y2='" << y(z)
-      << "' stroke='gray' stroke-dasharray='4'/>";
-  for (size_t i = 0; i < g.size(); ++i) {
-    const double z = g[i]["z"].get<double>();
-    const double x = 40 + i * w;
-    h << "<rect x='" << x + 2 << "' y='" << std::min(y(z), y(0)) << "' width='" << w - 4 << "' height='"
-      << std::abs(y(z) - y(0)) << "' fill='" << (g[i]["split"] == "calibration" ? "#36c" : "#c63") << "'/>";
-    h << "<text font-size='9' transform='translate(" << x + w / 2 << "," << H + 5 << ") rotate(70)'>"
-      << esc(g[i]["case"].get<std::string>() + " " + g[i]["observable"].get<std::string>()) << "</text>";
+  // XHTML-clean (every element closed, attributes quoted and escaped) so that it parses as XML.
+  h << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'/><title>weft-gap: " << esc(c.name)
+    << "</title><style>body{font-family:sans-serif;max-width:72em;margin:1em}td,th{padding:2px 8px;"
+       "text-align:right}th{background:#eee}h2{margin-bottom:0.2em}.why{color:#444}svg{display:block}"
+       "</style></head><body>";
+  h << "<h1>" << esc(c.name) << "</h1>";
+  std::string head = v["kind"].get<std::string>();
+  if (v.contains("effects"))
+    for (const auto& e : v["effects"]) head += " " + e.get<std::string>();
+  h << "<h2 class='verdict'>Verdict: " << esc(head) << "</h2>";
+  if (v.contains("why")) h << "<p class='why'>" << esc(v["why"].get<std::string>()) << "</p>";
+  const auto& g = j["gap_test"];
+  h << "<p>Gap test: chi<sup>2</sup> " << fmt("%.1f", g["chi2"].get<double>()) << " on "
+    << fmt("%.0f", g["dof"].get<double>()) << " dof (p " << fmt("%.2g", g["p_value"].get<double>())
+    << "), max |z| " << fmt("%.2f", g["max_abs_z"].get<double>()) << " (bound "
+    << fmt("%.2f", g["z_bound"].get<double>()) << "). Runs: " << j["runs"]["made"].get<long long>()
+    << " made, " << j["runs"]["cached"].get<long long>() << " from the cache.</p>";
+
+  h << "<h3>1. Where: z = (S - D) / u_val at the calibrated baseline</h3>" << svg_gap_map(c, j);
+  if (j.contains("screening")) {
+    h << "<h3>2. Which: screening credit (chi<sup>2</sup> explained beyond re-tuning the baseline)</h3>"
+      << svg_effect_ranking(j);
+    if (!j["screening"]["unavailable"].empty()) {
+      h << "<p>Not screened (no model feature yet):";
+      for (const auto& e : j["screening"]["unavailable"])
+        h << " " << esc(e["effect"].get<std::string>()) << " (" << esc(e["why"].get<std::string>()) << ");";
+      h << "</p>";
+    }
   }
-  h << "<text x='0' y='" << y(2) << "' font-size='10'>+2</text><text x='0' y='" << y(-2)
-    << "' font-size='10'>-2</text></svg><p>blue: calibration, orange: held out</p>";
-  h << "<h3>Gap map</h3><table><tr><th>case</th><th>split</th><th>observable</th><th>sim</th><th>meas</th>"
+  const std::string held = svg_heldout(c, j);
+  if (!held.empty())
+    h << "<h3>3. How far: held-out cases before and after (recalibrated on the calibration split)</h3>" << held;
+  // Rivals: pairs of effects whose signatures (beyond the baseline) are near-parallel, and the
+  // measurement that would separate a tie.
+  h << "<h3>4. Rivals</h3><ul class='rivals'>";
+  int nr = 0;
+  if (j.contains("screening")) {
+    const auto& ef = j["screening"]["effects"];
+    for (size_t a = 0; a < ef.size(); ++a)
+      for (const auto& p : ef[a]["parallel"]) {
+        // Each pair once: listed from the effect that ranks first.
+        size_t b = 0;
+        while (b < ef.size() && ef[b]["effect"] != p["effect"]) ++b;
+        if (b < a) continue;
+        h << "<li class='rival'>" << esc(ef[a]["effect"].get<std::string>()) << " ~ "
+          << esc(p["effect"].get<std::string>()) << " (cos " << fmt("%.3f", p["cos"].get<double>()) << ")</li>";
+        ++nr;
+      }
+  }
+  if (v.contains("separating"))
+    h << "<li>tie separated best by " << esc(v["separating"]["observable"].get<std::string>()) << " of case "
+      << esc(v["separating"]["case"].get<std::string>()) << " ("
+      << fmt("%.1f", v["separating"]["difference_sigma"].get<double>()) << " sigma apart)</li>";
+  else if (nr == 0)
+    h << "<li>none: no two screened signatures are parallel beyond cos " << fmt("%.2f", c.settings.parallel_cos)
+      << "</li>";
+  h << "</ul>";
+  h << "<details><summary>Details: text summary and the gap map's numbers</summary><pre>"
+    << esc(summary_text(c, r)) << "</pre>";
+  h << "<table><tr><th>case</th><th>split</th><th>observable</th><th>sim</th><th>meas</th>"
        "<th>u_val</th><th>z</th></tr>";
-  for (const auto& e : g)
+  for (const auto& e : j["gap_map"])
     h << "<tr><td>" << esc(e["case"].get<std::string>()) << "</td><td>" << esc(e["split"].get<std::string>())
       << "</td><td>" << esc(e["observable"].get<std::string>()) << "</td><td>" << fmt("%.5g", e["sim"].get<double>())
       << "</td><td>" << fmt("%.5g", e["meas"].get<double>()) << "</td><td>" << fmt("%.3g", e["u_val"].get<double>())
       << "</td><td>" << fmt("%.2f", e["z"].get<double>()) << "</td></tr>";
-  h << "</table></body></html>\n";
+  h << "</table></details></body></html>\n";
   return h.str();
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// Human-readable forms of a diagnosis: a terminal summary and a one-page HTML report (tables and
-// an inline SVG gap map; no scripts, no external files).
+// Human-readable forms of a diagnosis: a terminal summary and a one-page HTML report (verdict,
+// inline SVG figures from svg.h: gap map, effect ranking, held-out before/after; rivals; no
+// scripts, no external files).
 #include <string>
 
 #include "campaign.h"

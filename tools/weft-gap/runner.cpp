@@ -13,7 +13,9 @@
 #include <sstream>
 #include <thread>
 
+#include "jobs.h"
 #include "model.h"
+#include "mpi_runner.h"
 #include "plugin/loader.h"
 #include "weft/plugin.h"
 
@@ -194,37 +196,11 @@ SolverModel::SolverModel(const Campaign& c, std::string weft_exe)
     throw std::runtime_error("solver '" + weft_ + "' is not an executable ([run] weft or --weft)");
 }
 
-namespace {
-struct Job {
-  RunRecord rec;
-  std::string deck;
-  std::vector<size_t> slots;  // batch positions it serves
-  pid_t pid = 0;
-  std::chrono::steady_clock::time_point start;
-  bool term_sent = false;
-};
-
-pid_t spawn(const std::string& exe, const Job& j, int threads) {
-  const std::string log = j.rec.out_dir + "/run.log";
-  const pid_t pid = fork();
-  if (pid != 0) return pid;
-  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd >= 0) {
-    dup2(fd, 1);
-    dup2(fd, 2);
-    close(fd);
-  }
-  const std::string th = std::to_string(threads);
-  const std::string deck = j.rec.out_dir + "/deck.k";
-  execl(exe.c_str(), exe.c_str(), "run", deck.c_str(), "--out", j.rec.out_dir.c_str(), "--threads",
-        th.c_str(), static_cast<char*>(nullptr));
-  _exit(127);
-}
-}  // namespace
-
 std::vector<Prediction> SolverModel::evaluate(const std::vector<Setting>& batch) {
   std::vector<Prediction> out(batch.size());
-  std::map<std::string, Job> jobs;  // key -> job (a batch may ask for the same run twice)
+  std::map<std::string, size_t> job_of;  // key -> job (a batch may ask for the same run twice)
+  std::vector<RunJob> jobs;
+  std::vector<std::vector<size_t>> slots;  // per job: the batch positions it serves
   std::vector<std::string> keys(batch.size());
   for (size_t i = 0; i < batch.size(); ++i) {
     const Case& k = c_.cases[batch[i].case_index];
@@ -237,83 +213,67 @@ std::vector<Prediction> SolverModel::evaluate(const std::vector<Setting>& batch)
     const std::string key = sha256_hex(d.deck_hash + "\n" + d.params + "\n" + solver_id_);
     keys[i] = key;
     auto rec = cache_.find(key);
-    if (rec && (rec->status != "ok" || fs::exists(rec->out_dir + "/d3plot.h5") ||
-                fs::exists(rec->out_dir + "/glstat.csv"))) {
-      ++stats_.cached;
-      continue;
-    }
-    auto& j = jobs[key];
-    if (j.slots.empty()) {
-      j.rec = RunRecord{key, k.name, d.deck_hash, d.params, sha256_hex(solver_id_), "", "",
-                        c_.settings.run_dir + "/" + key.substr(0, 20), 0};
-      j.deck = d.text;
-    }
-    j.slots.push_back(i);
-  }
-  // Run what is missing, at most `workers` at a time; each finished run is cached at once.
-  std::vector<Job*> todo;
-  for (auto& [key, j] : jobs) todo.push_back(&j);
-  std::map<pid_t, Job*> running;
-  size_t next = 0;
-  const int workers = c_.settings.workers;
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < workers) {
-      if (max_new_runs >= 0 && stats_.made >= max_new_runs)
-        throw std::runtime_error("stopped after " + std::to_string(max_new_runs) + " new runs");
-      Job& j = *todo[next++];
-      fs::remove_all(j.rec.out_dir);  // what a killed run left
-      fs::create_directories(j.rec.out_dir);
-      std::ofstream(j.rec.out_dir + "/deck.k") << j.deck;
-      j.start = std::chrono::steady_clock::now();
-      j.pid = spawn(weft_, j, c_.settings.threads);
-      running[j.pid] = &j;
-    }
-    int st = 0;
-    const pid_t pid = waitpid(-1, &st, WNOHANG);
-    if (pid <= 0) {
-      const auto now = std::chrono::steady_clock::now();
-      for (auto& [p, j] : running) {
-        const double el = std::chrono::duration<double>(now - j->start).count();
-        if (el > c_.settings.timeout_s && !j->term_sent) {
-          kill(p, SIGTERM);
-          j->term_sent = true;
-        } else if (el > c_.settings.timeout_s + 10) {
-          kill(p, SIGKILL);
-        }
+    if (rec) {
+      // A finished run counts when its folder is still there to extract from, or when every
+      // observable was already extracted (under MPI the folder may be on another rank's disk).
+      bool have = rec->status != "ok" || fs::exists(rec->out_dir + "/d3plot.h5") ||
+                  fs::exists(rec->out_dir + "/glstat.csv");
+      if (!have) {
+        have = true;
+        Value v;
+        for (const auto& o : c_.observables)
+          have = have && cache_.value(key, extractor_key(o), v.value, v.u, v.error);
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      continue;
-    }
-    auto it = running.find(pid);
-    if (it == running.end()) continue;
-    Job& j = *it->second;
-    running.erase(it);
-    j.rec.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - j.start).count();
-    ++stats_.made;
-    stats_.wall_s += j.rec.wall_s;
-    const int rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    if (j.term_sent) {
-      // A timeout is about this machine, not the model: not cached.
-      for (size_t s : j.slots) out[s].error = "timeout after " + num(c_.settings.timeout_s) + " s";
-      ++stats_.failed;
-      continue;
-    }
-    if (rc == 0) {
-      j.rec.status = "ok";
-    } else {
-      j.rec.status = "failed";
-      bool okf = false;
-      std::string log = slurp(j.rec.out_dir + "/run.log", okf);
-      if (log.size() > 400) log = log.substr(log.size() - 400);
-      j.rec.message = "exit " + std::to_string(rc) + ": " + log;
-      if (rc == 1 || rc == 127 || rc > 128) {
-        // Input errors, a missing solver or a crash: not a model outcome, never cached.
-        for (size_t s : j.slots) out[s].error = j.rec.message;
-        ++stats_.failed;
+      if (have) {
+        ++stats_.cached;
         continue;
       }
     }
-    cache_.put(j.rec);
+    auto [it, fresh] = job_of.try_emplace(key, jobs.size());
+    if (fresh) {
+      jobs.push_back(RunJob{key, k.name, d.deck_hash, d.params, sha256_hex(solver_id_),
+                            c_.settings.run_dir + "/" + key.substr(0, 20), d.text});
+      slots.emplace_back();
+    }
+    slots[it->second].push_back(i);
+  }
+  // Run what is missing; each finished run is cached at once (with the observables extracted
+  // where it ran), so a killed campaign loses only the runs in flight.
+  LocalPool pool(weft_, c_.settings.threads, c_.settings.timeout_s, c_.observables);
+  auto before_start = [&] {
+    if (max_new_runs >= 0 && stats_.made >= max_new_runs)
+      throw std::runtime_error("stopped after " + std::to_string(max_new_runs) + " new runs");
+  };
+  auto done = [&](size_t ji, RunOutcome& o) {
+    const RunJob& j = jobs[ji];
+    ++stats_.made;
+    stats_.wall_s += o.wall_s;
+    if (o.status.empty()) {
+      for (size_t s : slots[ji]) out[s].error = o.message;
+      ++stats_.failed;
+      return;
+    }
+    cache_.put(RunRecord{j.key, j.case_name, j.deck_hash, j.params, j.solver_hash, o.status, o.message,
+                         j.out_dir, o.wall_s});
+    for (const auto& [spec, v] : o.values) cache_.put_value(j.key, spec, v.value, v.u, v.error);
+  };
+  if (mpi && mpi->size() > 1) {
+    mpi->run(jobs, pool, c_.settings.workers, before_start, done);
+  } else {
+    size_t next = 0, finished = 0;
+    while (finished < jobs.size()) {
+      while (next < jobs.size() && static_cast<int>(pool.running()) < c_.settings.workers) {
+        before_start();
+        pool.start(jobs[next], static_cast<long>(next));
+        ++next;
+      }
+      auto fin = pool.poll();
+      for (auto& [ji, o] : fin) {
+        ++finished;
+        done(static_cast<size_t>(ji), o);
+      }
+      if (fin.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
   }
   // Observables: from the cache, else extracted from the run folder (then cached).
   for (size_t i = 0; i < batch.size(); ++i) {
