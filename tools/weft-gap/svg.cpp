@@ -129,16 +129,26 @@ std::string svg_effect_ranking(const json& report) {
   const auto& sc = report.at("screening");
   const auto& effects = sc.at("effects");
   const double thr = sc.at("credit_threshold").get<double>();
-  double left = 0, cmax = thr;
+  // Notes beside the bars: the credit, how much of the signature re-tuning mimics, the rival.
+  auto note_of = [](const json& e) {
+    std::string note = e.at("ok").get<bool>()
+                           ? "credit " + f("%.3g", e.at("credit_chi2").get<double>()) + ", mimicked " +
+                                 f("%.0f %%", 100 * e.at("mimicked_by_baseline").get<double>())
+                           : "signature runs failed";
+    if (!e.at("parallel").empty()) note += ", parallel to " + e.at("parallel")[0].at("effect").get<std::string>();
+    return note;
+  };
+  double left = 0, cmax = thr, right = 0;
   for (const auto& e : effects) {
-    left = std::max(left, text_w(e.at("effect").get<std::string>(), 11));
+    left = std::max(left, text_w(e.at("effect").get<std::string>(), 12));  // bold names are wider
     cmax = std::max(cmax, e.at("credit_chi2").get<double>());
+    right = std::max(right, text_w(note_of(e), 9));
   }
   left += 12;
   const double bw = 420, rh = 20, top = 22;
   auto X = [&](double credit) { return left + bw * std::log10(1 + std::max(credit, 0.0)) / std::log10(1 + cmax); };
   const double H = top + rh * static_cast<double>(effects.size()) + 26;
-  s << "<svg class='ranking' xmlns='http://www.w3.org/2000/svg' width='" << f("%.0f", left + bw + 230)
+  s << "<svg class='ranking' xmlns='http://www.w3.org/2000/svg' width='" << f("%.0f", left + bw + right + 16)
     << "' height='" << f("%.0f", H) << "' font-family='sans-serif'>";
   // Decade ticks of the log(1 + credit) axis.
   for (double t = 1; t <= cmax * 1.0001; t *= 10) {
@@ -154,10 +164,7 @@ std::string svg_effect_ranking(const json& report) {
     const bool sig = e.at("significant").get<bool>(), numerical = e.at("kind") == "numerical";
     const bool ok = e.at("ok").get<bool>();
     const char* fill = !ok ? "#fff" : numerical ? (sig ? "#777" : "#ccc") : (sig ? "#36c" : "#a9bde6");
-    std::string note = ok ? "credit " + f("%.3g", cr) + ", mimicked " +
-                                f("%.0f %%", 100 * e.at("mimicked_by_baseline").get<double>())
-                          : "signature runs failed";
-    if (!e.at("parallel").empty()) note += ", parallel to " + e.at("parallel")[0].at("effect").get<std::string>();
+    const std::string note = note_of(e);
     s << "<text font-size='11' x='" << f("%.1f", left - 6) << "' y='" << f("%.1f", y + 14)
       << "' text-anchor='end'" << (sig ? " font-weight='bold'" : "") << ">" << xml_escape(name) << "</text>";
     s << "<rect class='bar' x='" << f("%.1f", left) << "' y='" << f("%.1f", y + 3) << "' width='"
