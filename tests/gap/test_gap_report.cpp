@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <random>
 #include <regex>
 #include <sstream>
 #include <set>
@@ -78,6 +80,41 @@ size_t count_class(const std::vector<Tag>& tags, const std::string& name, const 
   return n;
 }
 
+Campaign stand_in() {
+  return load_campaign(std::string(WEFT_SOURCE_DIR) + "/examples/gap_analytic/campaign.toml");
+}
+
+// The stand-in's own predictions with `truth` set, plus noise at 0.5 % (length) / 1 %.
+void synthesize(Campaign& c, std::map<std::string, double> truth, unsigned seed) {
+  if (!truth.count("SIGY")) truth["SIGY"] = 3e8;
+  AnalyticTaylor m(c);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> nd(0, 1);
+  c.measurements.clear();
+  for (size_t i = 0; i < c.cases.size(); ++i) {
+    if (c.cases[i].split == Split::probe) continue;
+    Setting s{static_cast<int>(i), c.cases[i].parameters, {}};
+    for (const auto& [k, v] : truth) s.params[k] = v;
+    const Prediction p = m.predict(s);
+    for (size_t o = 0; o < c.observables.size(); ++o) {
+      const double u = (o == 0 ? 0.005 : 0.01) * p.obs[o].value;
+      c.measurements.push_back({c.cases[i].name, c.observables[o].name, p.obs[o].value + u * nd(rng), u, "synthetic"});
+    }
+  }
+}
+
+std::vector<Tag> parsed(const std::string& h) {
+  std::vector<Tag> tags;
+  for (const auto& e : check_xml(h, tags)) ADD_FAILURE() << e;
+  return tags;
+}
+
+size_t heldout_values(const Campaign& c) {
+  size_t n = 0;
+  for (const auto& m : c.measurements) n += c.cases[c.case_index(m.case_name)].split == Split::heldout;
+  return n;
+}
+
 }  // namespace
 
 TEST(GapReport, HtmlIsWellFormedWithTheFiguresOfTheDiagnosis) {
@@ -146,4 +183,60 @@ TEST(GapReport, AfterMarksFollowTheVerdictsFix) {
       EXPECT_NEAR(std::sqrt(after / n), a["rms_z_heldout_after"].get<double>(), 0.01);
     }
   EXPECT_LT(after, before);
+}
+
+TEST(GapReport, NoGapTieAndUnexplainedReportsAreWellFormed) {
+  {  // no gap: no screening, so no ranking; held-out values before only
+    Campaign c = stand_in();
+    synthesize(c, {{"SIGY", 3.5e8}}, 1);
+    AnalyticTaylor m(c);
+    const DiagnosisResult r = diagnose(c, m);
+    ASSERT_EQ(r.verdict.kind, "no gap");
+    const auto tags = parsed(report_html(c, r));
+    EXPECT_EQ(count_class(tags, "svg", "ranking"), 0u);
+    EXPECT_EQ(count_class(tags, "rect", "cell"), c.cases.size() * c.observables.size());
+    EXPECT_EQ(count_class(tags, "circle", "before"), heldout_values(c));
+    EXPECT_EQ(count_class(tags, "polygon", "after"), 0u);
+  }
+  {  // tie: a rival shaped like rate hardening; the separating measurement is listed
+    Campaign c = stand_in();
+    Effect visc;
+    visc.name = "viscous_overstress";
+    visc.params.push_back({"VISC", 0.05, 1.5, 0.5, false});
+    visc.off["VISC"] = 0;
+    c.effects.push_back(visc);
+    synthesize(c, {{"SRC", 3e4}, {"SRP", 2}}, 1);
+    AnalyticTaylor m(c);
+    const DiagnosisResult r = diagnose(c, m);
+    ASSERT_EQ(r.verdict.kind, "tie");
+    const std::string h = report_html(c, r);
+    const auto tags = parsed(h);
+    EXPECT_GE(count_class(tags, "li", "rival"), 1u);
+    EXPECT_NE(h.find("<li>tie separated best by "), std::string::npos);
+    EXPECT_EQ(count_class(tags, "polygon", "after"), heldout_values(c));
+  }
+  {  // unexplained: the best partial fix is drawn, and said to be partial
+    Campaign c = stand_in();
+    synthesize(c, {{"TSOFT", 0.1}}, 1);
+    AnalyticTaylor m(c);
+    const DiagnosisResult r = diagnose(c, m);
+    ASSERT_EQ(r.verdict.kind, "unexplained");
+    const std::string h = report_html(c, r);
+    const auto tags = parsed(h);
+    if (r.report["verdict"].contains("best_partial")) {
+      EXPECT_EQ(count_class(tags, "polygon", "after"), heldout_values(c));
+      EXPECT_NE(h.find("best partial: does not explain the gap"), std::string::npos);
+    } else {
+      EXPECT_EQ(count_class(tags, "polygon", "after"), 0u);
+    }
+  }
+}
+
+TEST(GapReport, TheTagReaderCatchesBrokenMarkup) {
+  std::vector<Tag> t;
+  EXPECT_FALSE(check_xml("<a><b></a>", t).empty());                  // misnested
+  EXPECT_FALSE(check_xml("<svg><rect x=1/></svg>", t).empty());      // unquoted attribute
+  EXPECT_FALSE(check_xml("<p>a & b</p>", t).empty());                // bare ampersand
+  EXPECT_FALSE(check_xml("<p><text>", t).empty());                   // never closed
+  EXPECT_TRUE(check_xml("<p class='x'>a &amp; b<br/></p>", t).empty());
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <utility>
 
 namespace weft::gap {
 
@@ -93,6 +94,19 @@ std::string report_html(const Campaign& c, const DiagnosisResult& r) {
     for (const auto& e : v["effects"]) head += " " + e.get<std::string>();
   h << "<h2 class='verdict'>Verdict: " << esc(head) << "</h2>";
   if (v.contains("why")) h << "<p class='why'>" << esc(v["why"].get<std::string>()) << "</p>";
+  // How far, in one line: the fix the held-out figure shows, its calibrated values and intervals.
+  std::string fix;
+  if (const auto* a = after_fix(j, fix)) {
+    h << "<p class='fix'>With " << esc(fix) << ", recalibrated on the calibration split: held-out rms z "
+      << fmt("%.2f", (*a)["rms_z_heldout_before"].get<double>()) << " &#8594; "
+      << fmt("%.2f", (*a)["rms_z_heldout_after"].get<double>()) << ";";
+    const char* sep = " ";
+    for (const auto& [k, pv] : (*a)["parameters"].items())
+      h << std::exchange(sep, ", ") << esc(k) << " " << fmt("%.4g", pv["value"].get<double>()) << " ["
+        << fmt("%.3g", pv["interval95"][0].get<double>()) << ", " << fmt("%.3g", pv["interval95"][1].get<double>())
+        << "]";
+    h << " (95 %).</p>";
+  }
   const auto& g = j["gap_test"];
   h << "<p>Gap test: chi<sup>2</sup> " << fmt("%.1f", g["chi2"].get<double>()) << " on "
     << fmt("%.0f", g["dof"].get<double>()) << " dof (p " << fmt("%.2g", g["p_value"].get<double>())

@@ -181,7 +181,7 @@ std::string svg_effect_ranking(const json& report) {
   return s.str();
 }
 
-const json* after_predictions(const json& report, std::string& label) {
+const json* after_fix(const json& report, std::string& label) {
   if (!report.contains("verdict")) return nullptr;
   const auto& v = report.at("verdict");
   const std::string kind = v.at("kind").get<std::string>();
@@ -193,22 +193,25 @@ const json* after_predictions(const json& report, std::string& label) {
     for (const auto& p : report.at("pair_attribution"))
       if (p.at("effects")[0] == eff[0] && p.at("effects")[1] == eff[1]) {
         label = eff[0] + " + " + eff[1];
-        return &p.at("predictions");
+        return &p;
       }
   }
   std::string want = !eff.empty() ? eff[0] : v.value("best_partial", std::string());
   if (want.empty() || !report.contains("attribution")) return nullptr;
   for (const auto& a : report.at("attribution"))
     if (a.at("effect") == want) {
-      label = want + (kind == "unexplained" ? " (best partial: does not explain the gap)" : "");
-      return &a.at("predictions");
+      label = want;
+      if (kind == "unexplained") label += " (best partial: does not explain the gap)";
+      if (kind == "tie") label += " (first of the tie)";
+      return &a;
     }
   return nullptr;
 }
 
 std::string svg_heldout(const Campaign& c, const json& report) {
   std::string label;
-  const json* after = after_predictions(report, label);
+  const json* fix = after_fix(report, label);
+  const json* after = fix ? &fix->at("predictions") : nullptr;
   std::vector<const json*> rows;
   for (const auto& e : report.at("gap_map"))
     if (e.at("split") == "heldout") rows.push_back(&e);

@@ -21,9 +21,9 @@ std::string svg_gap_map(const Campaign& c, const nlohmann::json& report);
 // beyond re-tuning the baseline), on a log(1 + credit) axis with the significance threshold.
 std::string svg_effect_ranking(const nlohmann::json& report);
 
-// The predictions the "after" of the held-out figure uses: the verdict's fix (single or pair),
-// else the best partial one; null when there is none. `label` says which.
-const nlohmann::json* after_predictions(const nlohmann::json& report, std::string& label);
+// The "after" of the held-out figure: the attribution entry of the verdict's fix (single or
+// pair), else of the best partial one; null when there is none. `label` says which.
+const nlohmann::json* after_fix(const nlohmann::json& report, std::string& label);
 
 // How far: per held-out measured value, z before (calibrated baseline) and after (the fix,
 // recalibrated on the calibration split), against the band |z| <= 1 (the measurement within
