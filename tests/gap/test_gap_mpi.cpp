@@ -109,6 +109,9 @@ std::string mpirun(int n, const std::string& args) {
   // --oversubscribe for more ranks than cores.
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  // Containers often forbid the cross-memory attach of the shared-memory transport's large
+  // messages (a deck is one): plain copies work everywhere.
+  setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 0);
   return std::string(WEFT_GAP_MPIEXEC) + " -n " + std::to_string(n) + " --oversubscribe '" + kWeftGap + "' " + args;
 }
 
