@@ -4,11 +4,14 @@
 #
 #   bash examples/single_layer/run.sh [--fsk 0.1] [--out out/single_layer_fsk0.1] [--threads 2]
 #                                     [--endtim 6e-5] [--vz -300] [--library out/layers.db] [--small]
+#                                     [--recipe FILE] [--master FILE]
 #
 # Writes into --out: layer.k + layer.json (the woven layer and its yarn names), deck.k (the
 # parameters, then *INCLUDE of the layer and of single_layer.k), run/ (weft run --out: glstat,
 # matsum, rcforc, erosion.csv, d3plot), run/projectile.csv, run/summary.json, weft.log.
 # --small: the fast stand-in of the default test suite (small/), not the study's model.
+# --recipe / --master: another layer recipe / master deck in place of the example's (the
+# candidate studies of the README; give each its own --library or a recipe with its own name).
 # The deck is single_layer.k for both, with the layer and the bullet mesh included before it.
 # Environment: WEFT_BIN (default build/bin), run from the repository root or anywhere.
 set -euo pipefail
@@ -22,6 +25,8 @@ endtim=""
 vz=""
 library="$root/out/layers.db"
 small=0
+recipe_opt=""
+master_opt=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --fsk) fsk="$2"; shift 2 ;;
@@ -31,7 +36,9 @@ while [ $# -gt 0 ]; do
     --vz) vz="$2"; shift 2 ;;
     --library) library="$2"; shift 2 ;;
     --small) small=1; shift ;;
-    -h|--help) sed -n '2,14p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    --recipe) recipe_opt="$2"; shift 2 ;;
+    --master) master_opt="$2"; shift 2 ;;
+    -h|--help) sed -n '2,16p' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) echo "run.sh: unknown argument '$1' (--help lists them)" >&2; exit 2 ;;
   esac
 done
@@ -43,6 +50,14 @@ else
   name="ct709_single_q10_1m"; [ -n "$out" ] || out="$root/out/single_layer_fsk$fsk"
 fi
 master="$here/single_layer.k"
+if [ -n "$recipe_opt" ]; then
+  recipe="$(cd "$(dirname "$recipe_opt")" && pwd)/$(basename "$recipe_opt")"
+  name="$(sed -n 's/^ *name *= *"\([^"]*\)".*/\1/p' "$recipe" | head -1)"
+  [ -n "$name" ] || { echo "run.sh: $recipe_opt has no [layer] name" >&2; exit 2; }
+fi
+if [ -n "$master_opt" ]; then
+  master="$(cd "$(dirname "$master_opt")" && pwd)/$(basename "$master_opt")"
+fi
 for t in weft weft-layers weft-post; do
   [ -x "$bin/$t" ] || { echo "run.sh: $bin/$t not found (bash tools/setup.sh builds it; WEFT_BIN=... elsewhere)" >&2; exit 2; }
 done

@@ -1,6 +1,6 @@
 # weft-post: figures of the study's cases from run folders (library, tested, and its command line).
 find_package(nlohmann_json REQUIRED)
-add_library(weft-post-lib STATIC broken_yarns.cpp single_layer.cpp)
+add_library(weft-post-lib STATIC broken_yarns.cpp single_layer.cpp single_layer_svg.cpp)
 target_include_directories(weft-post-lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(weft-post-lib PUBLIC nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
 add_executable(weft-post main.cpp)

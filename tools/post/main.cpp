@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "single_layer.h"
+#include "single_layer_svg.h"
 
 namespace {
 
@@ -42,7 +43,43 @@ int main(int argc, char** argv) {
   sl->add_option("--study", study_json, "the study's table (examples/single_layer/study.json)");
   sl->add_option("--json", out_json, "summary file (default RUN/summary.json)");
   sl->add_flag("--quiet", quiet, "no printed table");
+  std::vector<std::string> csvs, labels;
+  std::string svg_out, svg_title = "Bullet velocity, single layer";
+  auto* vs = app.add_subcommand("velocity-svg",
+                                "bullet velocity histories of several runs in one SVG chart "
+                                "(RUN/projectile.csv and RUN/summary.json of each)");
+  vs->add_option("runs", csvs, "weft run --out folders with projectile.csv (summary.json: ti, tp marked)")
+      ->required();
+  vs->add_option("--label", labels, "legend text, one per run (default: the folder name)");
+  vs->add_option("-o,--out", svg_out, "SVG file to write")->required();
+  vs->add_option("--title", svg_title, "chart title")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (*vs) {
+    try {
+      if (!labels.empty() && labels.size() != csvs.size())
+        throw std::runtime_error("--label given " + std::to_string(labels.size()) + " times for " +
+                                 std::to_string(csvs.size()) + " runs");
+      std::vector<weft::post::VelocityCurve> curves;
+      for (size_t k = 0; k < csvs.size(); ++k) {
+        const std::string& d = csvs[k];
+        auto c = weft::post::read_projectile_csv(d + "/projectile.csv", labels.empty() ? d : labels[k]);
+        std::ifstream sj(d + "/summary.json");
+        if (sj) {
+          const auto js = read_json(d + "/summary.json");
+          if (js.value("ti", nlohmann::json()).is_number()) c.ti = js["ti"].get<double>();
+          if (js.value("tp", nlohmann::json()).is_number()) c.tp = js["tp"].get<double>();
+        }
+        curves.push_back(std::move(c));
+      }
+      std::ofstream out(svg_out);
+      if (!out) throw std::runtime_error(svg_out + ": cannot write");
+      out << weft::post::velocity_svg(curves, svg_title);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "weft-post: %s\n", e.what());
+      return 1;
+    }
+    return 0;
+  }
   try {
     o.layer = read_json(layer_json);
     if (!study_json.empty()) o.study = read_json(study_json);

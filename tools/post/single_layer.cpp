@@ -21,6 +21,7 @@
 //   - energy absorbed: the bullet's kinetic energy lost (whole bullet: x symmetry_factor), and
 //     where it went (bullet internal energy, fabric parts internal + kinetic + eroded, sliding).
 #include "single_layer.h"
+#include "single_layer_svg.h"
 
 #include <hdf5.h>
 
@@ -407,6 +408,18 @@ json summarize_single_layer(const SingleLayerOptions& o) {
   if (o.study.is_object() && o.fsk >= 0 && o.study.contains("cases")) {
     for (const auto& c : o.study["cases"])
       if (std::abs(c.at("fsk").get<double>() - o.fsk) < 1e-9) s["study"] = c;
+  }
+  // The bullet velocity history as a chart beside projectile.csv, ti and tp marked.
+  {
+    VelocityCurve c;
+    c.t = tb;
+    c.v = vel;
+    c.ti = std::isfinite(ti) ? ti : -1.0;
+    c.tp = std::isfinite(tp) ? tp : -1.0;
+    c.label = (o.fsk >= 0 ? "FSk " + std::to_string(o.fsk).substr(0, 4) + ": " : std::string()) + seq;
+    std::ofstream sv(dir + "/projectile.svg");
+    if (!sv) throw std::runtime_error(dir + "/projectile.svg: cannot write");
+    sv << velocity_svg({c}, "Bullet velocity, single layer (" + dir.substr(dir.find_last_of('/') + 1) + ")");
   }
   return s;
 }
