@@ -30,9 +30,10 @@ std::string esc(const std::string& s) {
   return o;
 }
 
-// A tick step of 1, 2 or 5 x 10^k giving about `n` intervals over `span`.
+// A tick step of 1, 2 or 5 x 10^k giving at most n + 1 intervals over `span` (an end time of
+// 60.005 us still gets steps of 10, the overshoot is left to the axis end's tolerance).
 double tick_step(double span, int n) {
-  const double raw = span / n;
+  const double raw = span / (n + 1);
   const double p = std::pow(10.0, std::floor(std::log10(raw)));
   for (double m : {1.0, 2.0, 5.0})
     if (m * p >= raw) return m * p;
@@ -105,7 +106,7 @@ std::string velocity_svg(const std::vector<VelocityCurve>& curves, const std::st
   }
   const double tus = tmax * 1e6;
   const double dt = tick_step(tus > 0 ? tus : 1.0, 6);
-  const double t_hi = std::ceil(tus / dt - 1e-9) * dt;
+  const double t_hi = std::max(std::ceil(tus / dt - 1e-3) * dt, dt);  // 0.1 % of a step may overshoot
   const double span = std::max(vmax - vmin, 1.0);
   const double dv = tick_step(span, 5);
   const double v_lo = std::floor(vmin / dv) * dv, v_hi = std::max(std::ceil(vmax / dv) * dv, v_lo + dv);
@@ -146,8 +147,9 @@ std::string velocity_svg(const std::vector<VelocityCurve>& curves, const std::st
     if (c.tp >= 0)
       s += "<rect class=\"tp\" x=\"" + num(X(c.tp) - 4) + "\" y=\"" + num(Y(at_time(c, c.tp)) - 4) +
            "\" width=\"8\" height=\"8\" fill=\"none\" stroke=\"" + col + "\"/>\n";
-    s += "<text x=\"" + num(x0 + 15) + "\" y=\"" + num(y0 - ph + 15 + 16 * k) + "\" fill=\"" + col + "\">" +
-         esc(c.label) + "</text>\n";
+    // Legend at the lower left: the curves fall with time, so that corner is the emptiest.
+    s += "<text x=\"" + num(x0 + 15) + "\" y=\"" + num(y0 - 12 - 16.0 * (curves.size() - 1 - k)) + "\" fill=\"" +
+         col + "\">" + esc(c.label) + "</text>\n";
   }
   s += "<text x=\"" + num(x0 + pw - 5) + "\" y=\"" + num(y0 - ph + 15) +
        "\" text-anchor=\"end\" fill=\"#555555\">circle: ti (first yarn break), square: tp (last)</text>\n";
