@@ -27,7 +27,7 @@ $ Selective mass scaling (the study's section 3: mass is added to shells whose s
 $ under a limit): DT2MS = &dt2ms < 0 adds mass to the elements whose step would fall below
 $ TSSFAC x |DT2MS| (6.3e-9 s; the undeformed yarn shells step at 1.35e-8 s, shells crushed
 $ under the bullet nose fall to 2e-9 s without it). The mass added is glstat added_mass.
-$ No step-collapse erosion (ERODE 0): yarns fail only by their law (axial strain 0.04).
+$ No step-collapse erosion (ERODE 0): yarns fail only by their law (the recipe's: MAT_003, FS 0.04).
 *CONTROL_TERMINATION
 $#  endtim    endcyc     dtmin    endeng    endmas
    &endtim         0
