@@ -140,6 +140,11 @@ struct MaterialInfo {
   /// Index in the state of the variable the criterion is on (logged with its value at the
   /// erosion), -1 if none.
   int32_t failure_state_index = -1;
+  /// A rigid material (*MAT_RIGID): the core moves the elements of its parts as one rigid body
+  /// (core/src/model/rigid_body.h) and never calls update() or the element kernels for them
+  /// (no stress, no stable step). density gives the body its mass; youngs/poisson/bulk only
+  /// the penalty stiffness of contacts with the body.
+  bool rigid = false;
 };
 
 /// A material law instance (one per *MAT card). Created by the factory from validated params.

@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "io/card_reader.h"
+#include "io/keywords_rigid.h"
 #include "model/validate.h"
 
 namespace weft {
@@ -1173,31 +1174,79 @@ void read_element_solid(Reader& r, const KeywordBlock& b, const Options&) {
   }
 }
 
+// One part: the heading and card 2. Returns false at the end of the block; pid = 0 when the
+// part was not taken (an error was reported).
+bool read_one_part(Reader& r, const KeywordBlock& b, Cursor& cur, int64_t& pid, int& line) {
+  pid = 0;
+  const DeckLine* h = cur.next();  // HEADING (A70); may be blank
+  Part p;
+  p.title = std::string(trim(h->text.substr(0, std::min<size_t>(h->text.size(), 70))));
+  const DeckLine* l = cur.next();
+  if (!l) {
+    r.error(b, h->number, p.title.empty() ? "" : "'" + p.title + "'",
+            "card 2 (PID SECID MID EOSID HGID GRAV ADPOPT TMID) missing after the heading");
+    return false;
+  }
+  line = l->number;
+  FieldCard c = r.card(b, *l, kPart);
+  p.id = c.integer("PID", 0);
+  if (!r.require_id(b, c, "PID", p.id)) return true;
+  p.secid = c.integer("SECID", 0);
+  p.mid = c.integer("MID", 0);
+  p.eosid = c.integer("EOSID", 0);
+  p.hgid = c.integer("HGID", 0);
+  p.loc = r.loc(b, l->number);
+  const std::string ent = entity_of(p.id, p.title);
+  r.report(b, c, ent);  // EOSID GRAV ADPOPT TMID: refused by the layout
+  if (!r.claim(r.part_at_, p.id, p.loc, ent, "part")) return true;
+  pid = p.id;
+  r.m_.parts.push_back(std::move(p));
+  return true;
+}
 void read_part(Reader& r, const KeywordBlock& b, const Options&) {
   Cursor cur(b);
+  int64_t pid = 0;
+  int line = 0;
+  while (!cur.rest_blank())
+    if (!read_one_part(r, b, cur, pid, line)) break;
+}
+// The rigid-body keywords live in keywords_rigid.cpp; this is the part of the reader they use.
+RigidKeywordSink rigid_sink(Reader& r, const KeywordBlock& b, Cursor& cur) {
+  return RigidKeywordSink{
+      r.m_,
+      [&cur]() { return cur.next(); },
+      [&cur]() { return cur.rest_blank(); },
+      [&r, &b](const DeckLine& l, std::span<const FieldDef> layout) { return r.card(b, l, layout); },
+      [&r, &b](FieldCard& c, const std::string& ent) { r.report(b, c, ent); },
+      [&r, &b](int line, const std::string& ent, const std::string& t) { r.error(b, line, ent, t); },
+      [&r, &b](int line, const std::string& ent, const std::string& t) { r.unsupported(b, line, ent, t); },
+      [&r, &b](int line) { const SourceLoc at = r.loc(b, line); return RigidLoc{at.file, at.keyword, at.line}; }};
+}
+// *PART_INERTIA: each part is the heading and card 2 of *PART, then cards 3-5.
+void read_part_inertia(Reader& r, const KeywordBlock& b, const Options&) {
+  Cursor cur(b);
+  RigidKeywordSink s = rigid_sink(r, b, cur);
   while (!cur.rest_blank()) {
-    const DeckLine* h = cur.next();  // HEADING (A70); may be blank
-    Part p;
-    p.title = std::string(trim(h->text.substr(0, std::min<size_t>(h->text.size(), 70))));
-    const DeckLine* l = cur.next();
-    if (!l) {
-      r.error(b, h->number, p.title.empty() ? "" : "'" + p.title + "'",
-              "card 2 (PID SECID MID EOSID HGID GRAV ADPOPT TMID) missing after the heading");
-      break;
-    }
-    FieldCard c = r.card(b, *l, kPart);
-    p.id = c.integer("PID", 0);
-    if (!r.require_id(b, c, "PID", p.id)) continue;
-    p.secid = c.integer("SECID", 0);
-    p.mid = c.integer("MID", 0);
-    p.eosid = c.integer("EOSID", 0);
-    p.hgid = c.integer("HGID", 0);
-    p.loc = r.loc(b, l->number);
-    const std::string ent = entity_of(p.id, p.title);
-    r.report(b, c, ent);  // EOSID GRAV ADPOPT TMID: refused by the layout
-    if (!r.claim(r.part_at_, p.id, p.loc, ent, "part")) continue;
-    r.m_.parts.push_back(std::move(p));
+    int64_t pid = 0;
+    int line = b.line;
+    if (!read_one_part(r, b, cur, pid, line)) break;
+    read_part_inertia_cards(s, pid, line);
   }
+}
+void read_nodal_rigid_body(Reader& r, const KeywordBlock& b, const Options&) {
+  Cursor cur(b);
+  RigidKeywordSink s = rigid_sink(r, b, cur);
+  read_constrained_nodal_rigid_body(s);
+}
+void read_extra_nodes_node(Reader& r, const KeywordBlock& b, const Options&) {
+  Cursor cur(b);
+  RigidKeywordSink s = rigid_sink(r, b, cur);
+  read_constrained_extra_nodes(s, false);
+}
+void read_extra_nodes_set(Reader& r, const KeywordBlock& b, const Options&) {
+  Cursor cur(b);
+  RigidKeywordSink s = rigid_sink(r, b, cur);
+  read_constrained_extra_nodes(s, true);
 }
 
 void read_section_shell(Reader& r, const KeywordBlock& b, const Options& o) {
@@ -2353,6 +2402,17 @@ const std::vector<HandlerEntry>& handler_table() {
         {"LARGE=1 stress a", kLargeA16}, {"LARGE=1 stress b", kLargeB16}, {"LARGE=1 history", kLargeH16}}},
       {"*RIGIDWALL_PLANAR", {"ID"}, read_rigidwall_planar, kRead, "stonewall",
        {{"ID line", kIdLine}, {"card 1", kWall1}, {"card 2", kWall2}}},
+      // Rigid bodies (io/keywords_rigid.cpp, model/rigid_body.h); *MAT_RIGID is a material plugin.
+      {"*PART_INERTIA", {}, read_part_inertia, kRead,
+       "rigid part (*MAT_RIGID) with its mass, centre, inertia and initial velocity given",
+       {{"card 2", kPart}, {"card 3", kPartInertia3}, {"card 4", kPartInertia4}, {"card 5", kPartInertia5}}},
+      {"*CONSTRAINED_NODAL_RIGID_BODY", {}, read_nodal_rigid_body, kRead,
+       "a node set moving as one rigid body (mass and inertia from the nodal masses)",
+       {{"each line", kNodalRigidBody}}},
+      {"*CONSTRAINED_EXTRA_NODES_NODE", {}, read_extra_nodes_node, kRead,
+       "nodes added to the rigid body of a *MAT_RIGID part", {{"each line", kExtraNodesNode}}},
+      {"*CONSTRAINED_EXTRA_NODES_SET", {}, read_extra_nodes_set, kRead,
+       "node sets added to the rigid body of a *MAT_RIGID part", {{"each line", kExtraNodesSet}}},
       {"*CONTROL_TIMESTEP", {}, read_control_timestep, kRead, "time step control",
        {{"card 1", kTimestep1}, {"card 2", kTimestep2}, {"card 3", kTimestep3}}},
       {"*CONTROL_TERMINATION", {}, read_control_termination, kRead, "end of the run", {{"card 1", kTermination}}},

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "model/rigid_input.h"
 #include "weft/params.h"
 
 namespace weft {
@@ -298,6 +299,7 @@ struct Model {
   std::vector<TieBreak> tie_breaks;
   ControlContact control_contact;
   std::vector<BodyLoad> body_loads;
+  RigidInput rigid;  // *PART_INERTIA, *CONSTRAINED_NODAL_RIGID_BODY, *CONSTRAINED_EXTRA_NODES
   DampingGlobal damping;
   ControlTimestep timestep;
   ControlTermination termination;

@@ -187,6 +187,13 @@ struct Solver::Impl {
   void check_tie_breaks();
   std::vector<Motion> motions;
   std::vector<Wall> walls;
+  // Rigid bodies (model/rigid_body.h): *MAT_RIGID parts (MaterialInfo::rigid: no element
+  // kernels, no stable step), nodal rigid bodies. Their nodes' kinetic energy and momentum are
+  // the bodies', counted once (the KE sums skip nodes of the mask).
+  RigidBodies rigid;
+  void setup_rigid(Diagnostics& d);
+  void check_rigid_use(Diagnostics& d);
+  bool rigid_node(int64_t i) const { return rigid.is_rigid(i); }
   std::map<int64_t, const Curve*> curves;
   std::vector<int32_t> history_nodes;
 
@@ -358,8 +365,10 @@ void Solver::Impl::setup() {
   // the initial geometry, an untieable node, a contact plugin's refusal) comes in one report.
   setup_groups(d);
   init_elements(d);
+  setup_rigid(d);
   setup_boundary(d);
   setup_contacts(d);
+  check_rigid_use(d);
   d.throw_if_errors();
   // Energy at t = 0: the kinetic energy of the initial velocities (internal energy is counted
   // from the initial state, as LS-DYNA does).
@@ -784,6 +793,86 @@ void Solver::Impl::setup_boundary(Diagnostics& d) {
   }
 }
 
+// Rigid bodies from the groups of rigid materials and the rigid-body keywords. Before
+// setup_boundary: massless extra nodes must not be held as unused nodes are.
+void Solver::Impl::setup_rigid(Diagnostics& d) {
+  std::map<int64_t, const Part*> parts;
+  for (const auto& p : model.parts) parts[p.id] = &p;
+  std::map<int64_t, const MaterialCard*> mats;
+  for (const auto& mc : model.materials) mats[mc.id] = &mc;
+  std::vector<RigidPartSource> src;
+  for (const auto& g : groups) {
+    if (!g.minfo.rigid) continue;
+    RigidPartSource r;
+    r.part_id = g.part_id;
+    r.title = g.part_title;
+    r.nodes.assign(g.conn.begin(), g.conn.end());
+    const Part* p = parts.at(g.part_id);
+    const MaterialCard* mc = mats.at(p->mid);
+    r.loc = p->loc;
+    r.mat_loc = mc->loc;
+    r.cmo = static_cast<int>(mc->fields.get_or("CMO", 0.0));
+    r.con1 = static_cast<int>(mc->fields.get_or("CON1", 0.0));
+    r.con2 = static_cast<int>(mc->fields.get_or("CON2", 0.0));
+    if (r.cmo == 0 && (r.con1 != 0 || r.con2 != 0))
+      std::fprintf(stderr, "weft: warning: %s: *MAT_RIGID %lld: CON1/CON2 are ignored with CMO = 0 "
+                   "(as LS-DYNA); set CMO = 1 to apply them\n", mc->loc.str().c_str(),
+                   static_cast<long long>(mc->id));
+    src.push_back(std::move(r));
+  }
+  if (src.empty() && model.rigid.inertia.empty() && model.rigid.nodal.empty() &&
+      model.rigid.extra.empty())
+    return;
+  rigid.setup(model, src, node_of, x0, m, d);
+  for (int64_t i = 0; i < nn; ++i)
+    if (rigid_node(i) && !(m[i] > 0.0)) fixed[3 * i] = fixed[3 * i + 1] = fixed[3 * i + 2] = 0;
+}
+
+// What does not act on rigid nodes is refused (it would break the body or be ignored), then the
+// bodies take their initial velocity from the nodes' (setup_boundary has set them).
+void Solver::Impl::check_rigid_use(Diagnostics& d) {
+  if (rigid.empty()) return;
+  auto body = [&](int64_t i) {
+    return "node " + std::to_string(node_ids[i]) + " of rigid body " +
+           std::to_string(rigid.body_id(rigid.body_of(i)));
+  };
+  for (int64_t i = 0; i < nn; ++i)
+    if (rigid_node(i) && (fixed[3 * i] || fixed[3 * i + 1] || fixed[3 * i + 2])) {
+      d.error(body(i) + ": held by *BOUNDARY_SPC or *NODE TC; a rigid body is constrained by "
+              "*MAT_RIGID CMO = 1 with CON1/CON2 (constraints on its nodes are not implemented)");
+      break;
+    }
+  for (size_t k = 0; k < motions.size(); ++k)
+    for (int32_t i : motions[k].nodes)
+      if (rigid_node(i)) {
+        d.error(model.motions[k].loc, "", body(i) + ": prescribed motion of rigid bodies is not implemented");
+        break;
+      }
+  for (size_t k = 0; k < walls.size(); ++k)
+    for (int32_t i : walls[k].nodes)
+      if (rigid_node(i)) {
+        d.error(model.rigid_walls[k].loc, "", body(i) + ": a stonewall acting on rigid-body "
+                "nodes is not implemented (give the wall NSID/NSIDEX without them)");
+        break;
+      }
+  for (const auto& t : tied) {
+    bool hit = rigid_node(t.slave);
+    for (int c = 0; c < t.n_masters; ++c) hit = hit || rigid_node(t.master[c]);
+    if (hit) {
+      d.error("tied contact or *CONSTRAINED_TIE-BREAK: slave node " + std::to_string(node_ids[t.slave]) +
+              " or its masters belong to a rigid body: ties with rigid bodies are not implemented");
+      break;
+    }
+  }
+  if (model.damping.given)
+    d.error(model.damping.loc, "", "*DAMPING_GLOBAL with rigid bodies is not implemented");
+  if (!body_loads.empty() && !model.rigid.inertia.empty())
+    d.error(model.body_loads.front().loc, "",
+            "*LOAD_BODY acts through the nodal masses; with *PART_INERTIA (TM, XC..ZC replace "
+            "them) that would not be the body's weight: not implemented");
+  rigid.init_velocity(x0, v, has_rot ? w.data() : nullptr, rot_inertia, node_ids, d);
+}
+
 Status Solver::Impl::compute_forces(std::string& why) {
   // Element kernels, block-parallel. Each block writes only its own slice.
   const auto t_kernels = std::chrono::steady_clock::now();
@@ -792,6 +881,7 @@ Status Solver::Impl::compute_forces(std::string& why) {
   for (size_t gi = 0; gi < groups.size(); ++gi) {
     Group& g = groups[gi];
     g.was_alive = g.alive;
+    if (g.minfo.rigid) continue;  // moved by its rigid body: no element forces
     const int64_t bs = opt.block_size;
     const int64_t nblocks = (g.n + bs - 1) / bs;
 #pragma omp parallel for schedule(static)
@@ -888,6 +978,7 @@ double Solver::Impl::pick_dt(std::string& why) {
   double dmin = std::numeric_limits<double>::infinity();
   int64_t who = 0;
   for (auto& g : groups) {
+    if (g.minfo.rigid) continue;  // rigid elements set no step (as LS-DYNA)
     for (int64_t e = 0; e < g.n; ++e) {
       if (!g.alive[e]) continue;
       // step_scale < 1 where the global check found the element steps above the critical step.
@@ -958,8 +1049,9 @@ double Solver::Impl::pick_dt(std::string& why) {
   }
   double dt = tssfac * dmin;
   if (!std::isfinite(dt)) {
-    // No element left (all eroded) or a model of free masses: keep the last step.
-    dt = dt_prev > 0 ? dt_prev : 0.0;
+    // No element left (all eroded) or a model of free masses or rigid bodies only: keep the
+    // last step (the first one is DTINIT).
+    dt = dt_prev > 0 ? dt_prev : std::max(model.timestep.dtinit, 0.0);
   }
   if (model.timestep.lctm != 0) {
     auto it = curves.find(model.timestep.lctm);
@@ -967,7 +1059,10 @@ double Solver::Impl::pick_dt(std::string& why) {
   }
   if (cycle == 0 && model.timestep.dtinit > 0.0) dt = std::min(dt, model.timestep.dtinit);
   if (!(dt > 0.0)) {
-    why = "no positive time step (element " + std::to_string(who) + ")";
+    why = "no positive time step (element " + std::to_string(who) + ")" +
+          (who == 0 ? std::string("; a model without deformable elements (rigid bodies, free "
+                                  "masses) needs *CONTROL_TIMESTEP DTINIT")
+                    : std::string());
     return 0.0;
   }
   // Without DTMIN, a step that collapses (an element crushed towards zero volume takes ever
@@ -1098,9 +1193,12 @@ void Solver::Impl::finish_kinetic_energy() {
   // (TSSFAC 0.9) is several percent of the energy in high-frequency content.
   // Serial on purpose: a fixed summation order keeps reported energies thread-count independent.
   double ke = 0.0;
-  for (int64_t j = 0; j < 3 * nn; ++j) ke += 0.5 * m[j / 3] * v_prev[j] * v[j];
+  for (int64_t j = 0; j < 3 * nn; ++j)
+    if (!rigid_node(j / 3)) ke += 0.5 * m[j / 3] * v_prev[j] * v[j];
   if (has_rot)
-    for (int64_t j = 0; j < 3 * nn; ++j) ke += 0.5 * rot_inertia[j / 3] * w_prev[j] * w[j];
+    for (int64_t j = 0; j < 3 * nn; ++j)
+      if (!rigid_node(j / 3)) ke += 0.5 * rot_inertia[j / 3] * w_prev[j] * w[j];
+  if (!rigid.empty()) ke += rigid.kinetic_energy_mid();
   ke_cycle = ke;
 }
 
@@ -1182,9 +1280,12 @@ void Solver::Impl::apply_constraints(double dt_avg, double dt_new, double t_new)
 // 1/2 m v^2 of all nodes at the current velocities (serial: fixed summation order).
 double Solver::Impl::kinetic_energy() const {
   double ke = 0.0;
-  for (int64_t j = 0; j < 3 * nn; ++j) ke += 0.5 * m[j / 3] * v[j] * v[j];
+  for (int64_t j = 0; j < 3 * nn; ++j)
+    if (!rigid_node(j / 3)) ke += 0.5 * m[j / 3] * v[j] * v[j];
   if (has_rot)
-    for (int64_t j = 0; j < 3 * nn; ++j) ke += 0.5 * rot_inertia[j / 3] * w[j] * w[j];
+    for (int64_t j = 0; j < 3 * nn; ++j)
+      if (!rigid_node(j / 3)) ke += 0.5 * rot_inertia[j / 3] * w[j] * w[j];
+  if (!rigid.empty()) ke += rigid.kinetic_energy();
   return ke;
 }
 
@@ -1568,8 +1669,9 @@ Energies Solver::Impl::current_energies() const {
     e.eroded_internal += g.eroded_ie;
     e.eroded_hourglass += g.eroded_hge;
   }
-  double ke = 0.0, ke_orphan = 0.0;
+  double ke = rigid.empty() ? 0.0 : rigid.kinetic_energy(), ke_orphan = 0.0;
   for (int64_t i = 0; i < nn; ++i) {
+    if (rigid_node(i)) continue;  // the body's energy, counted above
     double s = 0.5 * m[i] *
                (v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2]);
     if (has_rot)
@@ -1622,6 +1724,7 @@ Solver::Solver(const Model& model, std::shared_ptr<const Registry> registry, Run
 Solver::~Solver() = default;
 
 double Solver::time() const { return impl_->t; }
+std::vector<RigidBodyView> Solver::rigid_bodies() const { return impl_->rigid.views(); }
 int64_t Solver::cycle() const { return impl_->cycle; }
 double Solver::dt() const { return impl_->dt_prev; }
 int64_t Solver::n_nodes() const { return impl_->nn; }
@@ -1671,6 +1774,16 @@ ModelSummary Solver::summary() const {
     p.elements = g.n;
     p.min_dt = std::numeric_limits<double>::infinity();
     for (double mm : g.nodal_mass) p.mass += mm;
+    if (g.minfo.rigid) {
+      // Rigid: the body's mass (with *PART_INERTIA, TM), no step.
+      const int32_t rb = impl_->rigid.body_of_part(g.part_id);
+      if (rb >= 0) p.mass = impl_->rigid.mass(rb);
+      p.min_dt = 0.0;
+      s.elements += g.n;
+      s.parts.push_back(p);
+      s.element_notes.push_back("part " + std::to_string(g.part_id) + ": rigid body (*MAT_RIGID)");
+      continue;
+    }
     for (int64_t e = 0; e < g.n; ++e) {
       p.min_dt = std::min(p.min_dt, g.stable_dt[e]);
       if (g.stable_dt[e] < dmin) {
@@ -1905,6 +2018,13 @@ RunResult Solver::run() {
           }
         }
       }
+      if (g.minfo.rigid) {
+        // The rigid body's energy and momentum, once (with its extra nodes), not its nodes'.
+        const int32_t rb = I.rigid.body_of_part(g.part_id);
+        kep = rb >= 0 ? I.rigid.kinetic_energy(rb) : 0.0;
+        const auto p = rb >= 0 ? I.rigid.momentum(rb) : std::array<double, 3>{};
+        for (int c = 0; c < 3; ++c) mom[c] = p[c];
+      }
       part_energy[gi] = ie + hg + kep;
       const double growth =
           part_energy[gi] - (gi < I.part_energy_prev.size() ? I.part_energy_prev[gi] : 0.0);
@@ -1920,8 +2040,14 @@ RunResult Solver::run() {
     if (!glstat) return;
     double p[3] = {0, 0, 0}, mtot = 0;
     for (int64_t i = 0; i < I.nn; ++i) {
+      if (I.rigid_node(i)) continue;  // rigid bodies: their own mass and momentum, below
       for (int k = 0; k < 3; ++k) p[k] += I.m[i] * I.v[3 * i + k];
       mtot += I.m[i];
+    }
+    if (!I.rigid.empty()) {
+      const auto pr = I.rigid.momentum();
+      for (int k = 0; k < 3; ++k) p[k] += pr[k];
+      mtot += I.rigid.mass();
     }
     const double eroded = e.eroded_internal + e.eroded_hourglass + e.eroded_kinetic;
     const double ref = e.initial_total + e.external_work;
@@ -2096,6 +2222,10 @@ RunResult Solver::run() {
     const bool body = !I.body_loads.empty();
     if (body) I.v_body = I.v;
     I.update_velocities(dt_avg, hist_due);
+    if (!I.rigid.empty())
+      I.rigid.step(dt_avg, dt_new, I.x, I.f_ext.data(), I.f_con.data(), I.f_int.data(),
+                   I.has_rot ? I.m_int.data() : nullptr, I.v, I.a, I.has_rot ? I.w.data() : nullptr,
+                   hist_due);
     I.apply_constraints(dt_avg, dt_new, I.t + dt_new);
     if (body) {
       // Work of f_ext^n over (x^{n+1} - x^{n-1})/2, the term of the discrete energy balance.
@@ -2350,6 +2480,7 @@ CriticalStep Solver::critical_step(const CriticalStepOptions& o) const {
       w->hge[gi] = g.hge;
       w->alive[gi] = g.alive;
       w->sdt[gi].assign(g.n, 0.0);
+      if (g.minfo.rigid) continue;  // rigid elements have no modes of their own
       const int64_t bs = I.opt.block_size;
       const int64_t nblocks = (g.n + bs - 1) / bs;
       // Serial: a diagnostic, and spinning OpenMP threads cost more than they save on the
@@ -2544,6 +2675,13 @@ RunState Solver::take_state() const {
   s.pending_dt = I.pending_dt;
   s.resumable = I.not_resumable.empty();
   s.not_resumable = I.not_resumable;
+  if (!I.rigid.empty() && s.resumable) {
+    // The bodies' pose, velocity and angular momentum are not in the state: refuse rather than
+    // continue with the bodies back at their start.
+    s.resumable = false;
+    s.not_resumable = "the model has rigid bodies (*MAT_RIGID, *CONSTRAINED_NODAL_RIGID_BODY), "
+                      "whose state a run state does not carry yet";
+  }
   if (I.has_rot && s.resumable) {
     s.resumable = false;
     s.not_resumable = "the model has nodal rotations (bending shells), which a run state does not carry yet";

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "model/model.h"
+#include "model/rigid_body.h"
 #include "time/critical_step.h"
 #include "weft/element.h"
 #include "weft/material.h"
@@ -146,6 +147,8 @@ class Solver {
   // strain)"); "" while it is alive or unknown, "not recorded" when its material gives none.
   std::string erosion_cause(int64_t element_id) const;
   ElementValues element_values() const;
+  // The rigid bodies (model/rigid_body.h): mass, centre, velocity, angular momentum, rotation.
+  std::vector<RigidBodyView> rigid_bodies() const;
   // The whole state of the run (time/run_state.h), at any point: before run(), from on_cycle
   // or stop_when, or after run() returned.
   RunState take_state() const;

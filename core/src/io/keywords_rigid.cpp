@@ -1,0 +1,129 @@
+// Rigid-body keywords (see keywords_rigid.h). What is refused is refused by the layouts
+// (FieldUse::refused: an error naming file, line, keyword and field unless blank / default).
+#include "io/keywords_rigid.h"
+
+#include <cstdio>
+
+namespace weft {
+
+namespace {
+
+constexpr FieldKind I = FieldKind::integer;
+constexpr FieldKind R = FieldKind::real;
+constexpr FieldUse RF = FieldUse::refused;
+constexpr FieldUse OUT = FieldUse::output;
+constexpr FieldUse NE = FieldUse::no_effect;
+constexpr FieldUse AP = FieldUse::applied;
+
+constexpr FieldDef kPI3[] = {
+    {"XC", R, 10, AP, 0, "centre of mass (global)"}, {"YC", R, 10}, {"ZC", R, 10},
+    {"TM", R, 10, AP, 0, "> 0: the body's mass"},
+    {"IRCS", I, 10, RF, 0, "inertia in a local system (card 5a): only 0, global axes"},
+    {"NODEID", I, 10, AP, 0, "> 0: the centre is at this node (XC YC ZC ignored)"}};
+constexpr FieldDef kPI4[] = {{"IXX", R, 10}, {"IXY", R, 10}, {"IXZ", R, 10},
+                             {"IYY", R, 10}, {"IYZ", R, 10}, {"IZZ", R, 10}};
+constexpr FieldDef kPI5[] = {{"VTX", R, 10, AP, 0, "initial velocity of the centre"},
+                             {"VTY", R, 10}, {"VTZ", R, 10},
+                             {"VRX", R, 10, AP, 0, "initial angular velocity (global axes)"},
+                             {"VRY", R, 10}, {"VRZ", R, 10}};
+constexpr FieldDef kNRB[] = {
+    {"PID", I, 10, AP, 0, "id of the body (output, messages); must not be a part of *MAT_RIGID"},
+    {"CID", I, 10, RF, 0, "no local system for output"},
+    {"NSID", I, 10, AP, 0, "node set: the nodes of the body"},
+    {"PNODE", I, 10, RF, 0, "no principal node"},
+    {"IPRT", I, 10, OUT, 0, "rbdout printing"},
+    {"DRFLAG", I, 10, RF, 0, "no displacement release"},
+    {"RRFLAG", I, 10, RF, 0, "no rotation release"}};
+constexpr FieldDef kENN[] = {
+    {"PID", I, 10, AP, 0, "a part of *MAT_RIGID"}, {"NID", I, 10},
+    {"IFLAG", I, 10, NE, 0,
+     "weft always adds the extra nodes' masses to the body's mass, centre and inertia (as IFLAG 1), "
+     "so that momentum stays exact"}};
+constexpr FieldDef kENS[] = {
+    {"PID", I, 10, AP, 0, "a part of *MAT_RIGID"}, {"NSID", I, 10},
+    {"IFLAG", I, 10, NE, 0, "as for _NODE: the masses are always added"}};
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+}  // namespace
+
+const std::span<const FieldDef> kPartInertia3{kPI3}, kPartInertia4{kPI4}, kPartInertia5{kPI5},
+    kNodalRigidBody{kNRB}, kExtraNodesNode{kENN}, kExtraNodesSet{kENS};
+
+void read_part_inertia_cards(RigidKeywordSink& s, int64_t pid, int part_line) {
+  const std::string ent = std::to_string(pid);
+  const char* names[3] = {"card 3 (XC YC ZC TM IRCS NODEID)", "card 4 (IXX IXY IXZ IYY IYZ IZZ)",
+                          "card 5 (VTX VTY VTZ VRX VRY VRZ)"};
+  const std::span<const FieldDef> layouts[3] = {kPartInertia3, kPartInertia4, kPartInertia5};
+  PartInertia pi;
+  pi.pid = pid;
+  for (int c = 0; c < 3; ++c) {
+    const DeckLine* l = s.next();
+    if (!l) {
+      s.error(part_line, ent, std::string(names[c]) + " missing");
+      return;
+    }
+    FieldCard f = s.card(*l, layouts[c]);
+    if (c == 0) {
+      pi.loc = s.loc(l->number);
+      pi.xc = {f.real("XC", 0.0), f.real("YC", 0.0), f.real("ZC", 0.0)};
+      pi.tm = f.real("TM", 0.0);
+      pi.ircs = static_cast<int>(f.integer("IRCS", 0));
+      pi.nodeid = f.integer("NODEID", 0);
+      if (!(pi.tm > 0.0) && f.errors().empty())
+        s.error(l->number, ent, "TM = " + num(pi.tm) + ": the mass must be > 0");
+      if (pi.nodeid < 0) s.error(l->number, ent, "NODEID = " + std::to_string(pi.nodeid) + " not implemented");
+    } else if (c == 1) {
+      pi.inertia = {f.real("IXX", 0.0), f.real("IXY", 0.0), f.real("IXZ", 0.0),
+                    f.real("IYY", 0.0), f.real("IYZ", 0.0), f.real("IZZ", 0.0)};
+    } else {
+      pi.vt = {f.real("VTX", 0.0), f.real("VTY", 0.0), f.real("VTZ", 0.0)};
+      pi.vr = {f.real("VRX", 0.0), f.real("VRY", 0.0), f.real("VRZ", 0.0)};
+    }
+    s.report(f, ent);
+  }
+  s.model.rigid.inertia.push_back(pi);
+}
+
+void read_constrained_nodal_rigid_body(RigidKeywordSink& s) {
+  while (!s.rest_blank()) {
+    const DeckLine* l = s.next();
+    if (!l || l->blank()) continue;
+    FieldCard f = s.card(*l, kNodalRigidBody);
+    NodalRigidBody nb;
+    nb.pid = f.integer("PID", 0);
+    nb.nsid = f.integer("NSID", 0);
+    nb.loc = s.loc(l->number);
+    const std::string ent = std::to_string(nb.pid);
+    s.report(f, ent);
+    if (nb.pid <= 0) s.error(l->number, ent, "PID = " + std::to_string(nb.pid) + ": an id > 0 is required");
+    if (nb.nsid <= 0) s.error(l->number, ent, "NSID = " + std::to_string(nb.nsid) + ": a node set is required");
+    s.model.rigid.nodal.push_back(nb);
+  }
+}
+
+void read_constrained_extra_nodes(RigidKeywordSink& s, bool set) {
+  while (!s.rest_blank()) {
+    const DeckLine* l = s.next();
+    if (!l || l->blank()) continue;
+    FieldCard f = s.card(*l, set ? kExtraNodesSet : kExtraNodesNode);
+    ExtraNodes e;
+    e.pid = f.integer("PID", 0);
+    e.is_set = set;
+    e.target = f.integer(set ? "NSID" : "NID", 0);
+    e.loc = s.loc(l->number);
+    const std::string ent = std::to_string(e.pid);
+    s.report(f, ent);
+    if (e.pid <= 0) s.error(l->number, ent, "PID = " + std::to_string(e.pid) + ": an id > 0 is required");
+    if (e.target <= 0)
+      s.error(l->number, ent, std::string(set ? "NSID" : "NID") + " = " + std::to_string(e.target) +
+                                  ": an id > 0 is required");
+    s.model.rigid.extra.push_back(e);
+  }
+}
+
+}  // namespace weft

@@ -1,0 +1,129 @@
+#pragma once
+// Rigid bodies in the explicit loop: the parts of a rigid material (*MAT_RIGID, MaterialInfo::
+// rigid), *CONSTRAINED_NODAL_RIGID_BODY node sets, with *CONSTRAINED_EXTRA_NODES added and
+// *PART_INERTIA overriding mass, centre, inertia and initial velocity.
+//
+// Discretisation. The body's mass, centre and inertia tensor come from the lumped nodal masses
+// of its nodes (point masses at the nodes; for a mesh of hexahedra this is the lumped-mass
+// inertia, which differs from the continuum value by O(h^2)), unless *PART_INERTIA gives them.
+//
+// Integration, in step with the central-difference loop (kick-drift):
+//  - forces of every node of the body (element forces of deformable neighbours, contact, body
+//    loads, nodal moments of bending shells) are summed into a force F and a moment about the
+//    centre at t^n;
+//  - V^{n+1/2} = V^{n-1/2} + dt F / M, L^{n+1/2} = L^{n-1/2} + dt Mo (L: angular momentum about
+//    the centre in global axes; the inertia tensor is rotated with the body);
+//  - the pose at t^{n+1}: x_c += dt V; the rotation over the step with L fixed (torque-free) is
+//    the implicit midpoint rule on the body-frame Euler equations dPi/dt = Pi x J^-1 Pi, which is
+//    a Cayley rotation R^{n+1} = R^n cay(dt w_mid) (Lie-Poisson midpoint): |Pi| and the kinetic
+//    energy 1/2 Pi.J^-1.Pi are exact invariants of the step (to the Newton tolerance, 1e-14),
+//    and L = R Pi is unchanged, so a free body conserves angular momentum to round-off and its
+//    energy does not drift;
+//  - the nodes are placed rigidly: v_i^{n+1/2} = (x_c + R r_i - x_i^n) / dt, so the solver's
+//    position update puts them exactly on the body.
+// With rotational constraints (*MAT_RIGID CMO = 1, CON2 != 0) the angular velocity has zero
+// components about the fixed global axes and the free ones from the inertia restricted to the
+// free axes; one free axis (CON2 = 4, 5, 6) is the exact fixed-axis rotation.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "model/input_error.h"
+#include "model/model.h"
+
+namespace weft {
+
+// A rigid part as the solver found it: its nodes (solver indices) and *MAT_RIGID's constraints.
+struct RigidPartSource {
+  int64_t part_id = 0;
+  std::string title;
+  std::vector<int32_t> nodes;
+  int cmo = 0, con1 = 0, con2 = 0;
+  SourceLoc loc;  // the *PART card
+  SourceLoc mat_loc;  // the *MAT_RIGID card
+};
+
+// What tests and tools read of a body (global axes, t^n for positions, v^{n+1/2} for rates).
+struct RigidBodyView {
+  int64_t id = 0;          // part id (nodal rigid bodies: their PID)
+  bool nodal = false;      // *CONSTRAINED_NODAL_RIGID_BODY
+  int64_t node_count = 0;
+  double mass = 0.0;
+  std::array<double, 3> centre{}, velocity{}, angular_momentum{}, omega{};
+  std::array<double, 9> rotation{};  // row-major, body to global
+  std::array<double, 9> inertia{};   // current global inertia tensor about the centre
+  double kinetic = 0.0;              // 1/2 M V.V + 1/2 omega.L at the stored state
+};
+
+class RigidBodies {
+ public:
+  // Builds the bodies; problems (a node in two bodies, a singular inertia, a *PART_INERTIA of a
+  // part that is not rigid, ...) go to d naming the card. m: lumped nodal masses.
+  void setup(const Model& model, const std::vector<RigidPartSource>& parts,
+             const std::unordered_map<int64_t, int32_t>& node_of, const std::vector<double>& x0,
+             const std::vector<double>& m, Diagnostics& d);
+  bool empty() const { return bodies_.empty(); }
+  size_t size() const { return bodies_.size(); }
+  // 1 for nodes moved by a body (their kinetic energy and momentum are the body's).
+  const std::vector<uint8_t>& node_mask() const { return mask_; }
+  bool is_rigid(int64_t node) const { return !mask_.empty() && mask_[node] != 0; }
+  // Body containing this node's id-th body index, -1 if none.
+  int32_t body_of(int64_t node) const { return mask_.empty() ? -1 : body_of_[node]; }
+  int64_t body_id(int32_t b) const { return bodies_[b].id; }
+
+  // The initial rigid velocity of each body from the nodal velocities the initial-velocity
+  // cards gave (momentum and angular momentum of its nodes), unless *PART_INERTIA gives it;
+  // velocities that are not a rigid field are an error naming the body and the node. Writes
+  // the rigid field back into v (and w where the node has rotational dofs, rot != nullptr).
+  void init_velocity(const std::vector<double>& x, std::vector<double>& v, double* w,
+                     const std::vector<double>& rot_inertia, const std::vector<int64_t>& node_ids,
+                     Diagnostics& d);
+
+  // One cycle: forces at t^n on the body nodes (f_ext + f_con - f_int; moments -m_int where
+  // m_int is not null) to V^{n+1/2}, L^{n+1/2}, the pose at t^{n+1} over dt_new, and the nodal
+  // velocities (and angular velocities w) that carry the nodes there. want_ke: keep the
+  // half-step values for kinetic_energy_mid().
+  void step(double dt_avg, double dt_new, const std::vector<double>& x, const double* f_ext,
+            const double* f_con, const double* f_int, const double* m_int, std::vector<double>& v,
+            std::vector<double>& a, double* w, bool want_ke);
+  // Kinetic energy at t^n from the two half-step states of the last step (the body's analogue
+  // of 1/2 v^{n-1/2}.M.v^{n+1/2}); body b only, or all (b < 0).
+  double kinetic_energy_mid(int32_t b = -1) const;
+  // 1/2 M V.V + 1/2 omega.L with the stored state (V^{n+1/2}, L^{n+1/2}, pose at t^n).
+  double kinetic_energy(int32_t b = -1) const;
+  // Momentum M V of body b (or all).
+  std::array<double, 3> momentum(int32_t b = -1) const;
+  double mass(int32_t b = -1) const;
+  // Index of the body of part pid (-1 none): matsum puts a body's energy in its part's row.
+  int32_t body_of_part(int64_t pid) const;
+  std::vector<RigidBodyView> views() const;
+
+ private:
+  struct Body {
+    int64_t id = 0;
+    bool nodal = false;
+    std::string name;  // "part 3" / "nodal rigid body 10", for messages
+    SourceLoc loc;
+    std::vector<int32_t> nodes;
+    std::vector<double> r0;        // [3 n] node offsets from the centre in the body frame
+    double mass = 0.0;
+    double J[9] = {};              // inertia about the centre, body frame (= global at t = 0)
+    double Jinv[9] = {};
+    double xc[3] = {}, v[3] = {}, L[3] = {};
+    double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    double v_prev[3] = {}, L_prev[3] = {}, R_prev[9] = {};
+    uint8_t fix_t[3] = {0, 0, 0}, fix_r[3] = {0, 0, 0};
+    bool given_velocity = false;   // *PART_INERTIA VT/VR
+    double vt[3] = {}, vr[3] = {};
+  };
+  void omega_of(const Body& b, const double* R, const double* L, double* w) const;
+  double rot_energy(const Body& b, const double* R, const double* La, const double* Lb) const;
+  std::vector<Body> bodies_;
+  std::vector<uint8_t> mask_;
+  std::vector<int32_t> body_of_;
+  bool has_ke_mid_ = false;
+};
+
+}  // namespace weft
