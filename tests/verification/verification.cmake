@@ -16,3 +16,6 @@ weft_add_test(NAME test_run_state LABEL verification SOURCES
 # shell_bt (Belytschko-Tsay bending shell) against Kirchhoff/Mindlin/Timoshenko closed forms.
 weft_add_test(NAME test_shell_bt LABEL verification SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/test_shell_bt.cpp)
+# Rigid bodies (*MAT_RIGID, *PART_INERTIA, nodal rigid bodies, extra nodes) against closed forms.
+weft_add_test(NAME test_rigid_body LABEL verification SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/test_rigid_body.cpp)

@@ -75,6 +75,7 @@ void RigidBodies::setup(const Model& model, const std::vector<RigidPartSource>& 
     b.name = "part " + std::to_string(p.part_id) + (p.title.empty() ? "" : " '" + p.title + "'");
     b.loc = p.loc;
     b.nodes = p.nodes;
+    b.fit_nodes = p.nodes;
     if (p.cmo == 1) {
       code_mask(p.con1, b.fix_t);
       code_mask(p.con2, b.fix_r);
@@ -126,6 +127,7 @@ void RigidBodies::setup(const Model& model, const std::vector<RigidPartSource>& 
     b.name = "nodal rigid body " + std::to_string(nb.pid);
     b.loc = at;
     set_nodes(nb.nsid, at, std::to_string(nb.pid), b.nodes);
+    b.fit_nodes = b.nodes;
     if (of_part.count(nb.pid))
       d.error(at, std::to_string(nb.pid), "PID = " + std::to_string(nb.pid) +
                                               " is a *MAT_RIGID part already");
@@ -138,6 +140,8 @@ void RigidBodies::setup(const Model& model, const std::vector<RigidPartSource>& 
     Body& b = bodies_[bi];
     std::sort(b.nodes.begin(), b.nodes.end());
     b.nodes.erase(std::unique(b.nodes.begin(), b.nodes.end()), b.nodes.end());
+    std::sort(b.fit_nodes.begin(), b.fit_nodes.end());
+    b.fit_nodes.erase(std::unique(b.fit_nodes.begin(), b.fit_nodes.end()), b.fit_nodes.end());
     for (int32_t i : b.nodes) {
       if (body_of_[i] >= 0 && body_of_[i] != static_cast<int32_t>(bi)) {
         d.error(b.loc, b.name, "node " + std::to_string(model.nodes[i].id) + " belongs to " +
@@ -265,7 +269,7 @@ void RigidBodies::init_velocity(const std::vector<double>& x, std::vector<double
   for (Body& b : bodies_) {
     if (!(b.mass > 0.0) || b.r0.empty()) continue;
     double vmax = 0.0;
-    for (int32_t i : b.nodes)
+    for (int32_t i : b.fit_nodes)
       vmax = std::max(vmax, std::sqrt(v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] +
                                       v[3 * i + 2] * v[3 * i + 2]));
     V3 V = V3::Zero(), om = V3::Zero();
@@ -273,16 +277,16 @@ void RigidBodies::init_velocity(const std::vector<double>& x, std::vector<double
       // Equal weights for the fit (the nodes' positions and velocities define the field; mass
       // weights would give massless extra nodes no say in it).
       V3 c = V3::Zero(), vm = V3::Zero();
-      for (int32_t i : b.nodes) {
+      for (int32_t i : b.fit_nodes) {
         c += V3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
         vm += V3(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
       }
-      const double n = static_cast<double>(b.nodes.size());
+      const double n = static_cast<double>(b.fit_nodes.size());
       c /= n;
       vm /= n;
       M3 A = M3::Zero();
       V3 h = V3::Zero();
-      for (int32_t i : b.nodes) {
+      for (int32_t i : b.fit_nodes) {
         const V3 r = V3(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - c;
         const V3 u = V3(v[3 * i], v[3 * i + 1], v[3 * i + 2]) - vm;
         A += r.squaredNorm() * M3::Identity() - r * r.transpose();
@@ -293,7 +297,7 @@ void RigidBodies::init_velocity(const std::vector<double>& x, std::vector<double
       // Velocities that are not a rigid field are an input error: the body cannot take them.
       double worst = 0.0;
       int32_t wi = -1;
-      for (int32_t i : b.nodes) {
+      for (int32_t i : b.fit_nodes) {
         const V3 r = V3(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - V3(b.xc[0], b.xc[1], b.xc[2]);
         const double e = (V3(v[3 * i], v[3 * i + 1], v[3 * i + 2]) - V - om.cross(r)).norm();
         if (e > worst) {
@@ -405,9 +409,9 @@ void RigidBodies::step(double dt_avg, double dt_new, const std::vector<double>& 
       Rn = cayley(h * wg) * R;
     }
     Rn = orthonormal(Rn);
-    for (int k = 0; k < 3; ++k) b.xc[k] += h * b.v[k];
-    store(Rn, b.R);
-    const V3 xn(b.xc[0], b.xc[1], b.xc[2]);
+    for (int k = 0; k < 3; ++k) b.xc_next[k] = b.xc[k] + h * b.v[k];
+    store(Rn, b.R_next);
+    const V3 xn(b.xc_next[0], b.xc_next[1], b.xc_next[2]);
     for (size_t q = 0; q < b.nodes.size(); ++q) {
       const int32_t i = b.nodes[q];
       const V3 target = xn + Rn * V3(b.r0[3 * q], b.r0[3 * q + 1], b.r0[3 * q + 2]);
@@ -418,6 +422,14 @@ void RigidBodies::step(double dt_avg, double dt_new, const std::vector<double>& 
         if (w) w[j] = wg[k];
       }
     }
+  }
+}
+
+void RigidBodies::advance() {
+  for (Body& b : bodies_) {
+    if (b.r0.empty()) continue;
+    std::copy(b.xc_next, b.xc_next + 3, b.xc);
+    std::copy(b.R_next, b.R_next + 9, b.R);
   }
 }
 

@@ -84,10 +84,12 @@ class RigidBodies {
   // One cycle: forces at t^n on the body nodes (f_ext + f_con - f_int; moments -m_int where
   // m_int is not null) to V^{n+1/2}, L^{n+1/2}, the pose at t^{n+1} over dt_new, and the nodal
   // velocities (and angular velocities w) that carry the nodes there. want_ke: keep the
-  // half-step values for kinetic_energy_mid().
+  // half-step values for kinetic_energy_mid(). The new pose is taken by advance(), which the
+  // solver calls with its position update, so that a body's pose is always at the nodes' time.
   void step(double dt_avg, double dt_new, const std::vector<double>& x, const double* f_ext,
             const double* f_con, const double* f_int, const double* m_int, std::vector<double>& v,
             std::vector<double>& a, double* w, bool want_ke);
+  void advance();
   // Kinetic energy at t^n from the two half-step states of the last step (the body's analogue
   // of 1/2 v^{n-1/2}.M.v^{n+1/2}); body b only, or all (b < 0).
   double kinetic_energy_mid(int32_t b = -1) const;
@@ -107,12 +109,16 @@ class RigidBodies {
     std::string name;  // "part 3" / "nodal rigid body 10", for messages
     SourceLoc loc;
     std::vector<int32_t> nodes;
+    // The nodes whose initial velocities define the body's (a part's own nodes, without extra
+    // nodes, which follow the body as in LS-DYNA; a nodal rigid body: all).
+    std::vector<int32_t> fit_nodes;
     std::vector<double> r0;        // [3 n] node offsets from the centre in the body frame
     double mass = 0.0;
     double J[9] = {};              // inertia about the centre, body frame (= global at t = 0)
     double Jinv[9] = {};
     double xc[3] = {}, v[3] = {}, L[3] = {};
     double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    double xc_next[3] = {}, R_next[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // pose at t^{n+1} (step)
     double v_prev[3] = {}, L_prev[3] = {}, R_prev[9] = {};
     uint8_t fix_t[3] = {0, 0, 0}, fix_r[3] = {0, 0, 0};
     bool given_velocity = false;   // *PART_INERTIA VT/VR

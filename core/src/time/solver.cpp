@@ -2298,6 +2298,7 @@ RunResult Solver::run() {
     // 5. positions x^{n+1}
 #pragma omp parallel for schedule(static)
     for (int64_t j = 0; j < 3 * I.nn; ++j) I.x[j] += dt_new * I.v[j];
+    if (!I.rigid.empty()) I.rigid.advance();  // the bodies' pose at t^{n+1}, with the nodes'
     I.t += dt_new;
     I.dt_prev = dt_new;
     ++I.cycle;

@@ -1,0 +1,451 @@
+// Rigid bodies (*MAT_RIGID, *PART_INERTIA, *CONSTRAINED_NODAL_RIGID_BODY, *CONSTRAINED_EXTRA_NODES)
+// through the real reader, the rigid material plugin and the solver, against closed forms:
+//  - a free block with an asymmetric inertia tensor tumbling about a non-principal axis: the
+//    angular momentum vector is conserved to round-off (1e-13 relative) and the kinetic energy
+//    within 1e-6 (measured: ~1e-14) over 8 revolutions; the nodes stay rigid;
+//  - rotation about a principal axis: the node angles equal the discrete solution
+//    N * 2 atan(h w / 2) of the Cayley step to 1e-10 rad, and the exact w t within
+//    w t (h w)^2 / 12 (the scheme's phase error);
+//  - a constant force (*LOAD_BODY_Z): the centre follows z0 - g t^2 / 2 to round-off;
+//  - CON1/CON2: a fixed translation stays fixed under load, a body with CON2 = 4 spins about z;
+//  - *PART_INERTIA: mass, centre, inertia and velocity replace the mesh's;
+//  - a nodal rigid body and extra nodes;
+//  - a spinning rigid block hitting a free plate through penalty contact: total momentum exact
+//    to round-off (1e-9 of the initial), energy error below 2 %;
+//  - keyword errors naming file, line, keyword and field.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <string>
+
+#include "deck_builder.h"
+#include "io/keyword_reader.h"
+#include "model/input_error.h"
+#include "time/run_state.h"
+#include "time/solver.h"
+
+using weft::testing::DeckBuilder;
+using weft::testing::plugins;
+using weft::testing::quiet_run;
+
+namespace {
+
+constexpr double kLx = 0.3, kLy = 0.2, kLz = 0.1;  // block edges [m]
+constexpr int kNx = 3, kNy = 2, kNz = 1;
+constexpr double kRho = 7800.0;
+
+// A rigid steel block centred at the origin (principal axes = global axes), part 1, MID 1.
+DeckBuilder rigid_block(double endtim, double dt, const std::string& mat_card2 = "",
+                        const std::string& mat_card3 = "") {
+  DeckBuilder d;
+  d.line("*KEYWORD");
+  d.fmt("*CONTROL_TERMINATION\n%.17g", endtim);
+  d.fmt("*CONTROL_TIMESTEP\n%.17g,0.9", dt);
+  d.line("*PART").line("block").line("1,1,1");
+  d.line("*SECTION_SOLID").line("1,1");
+  d.line("*MAT_RIGID").fmt("1,%g,2e11,0.3", kRho);
+  if (!mat_card2.empty()) d.line(mat_card2);
+  if (!mat_card3.empty()) d.line(mat_card3);
+  d.brick(kNx, kNy, kNz, kLx, kLy, kLz, 1, 1, 1, -kLx / 2, -kLy / 2, -kLz / 2);
+  return d;
+}
+
+weft::Model read(const DeckBuilder& d, const std::string& name = "rigid.k") {
+  return weft::read_deck_text(d.text() + "*END\n", name, *plugins());
+}
+
+// Lumped-mass inertia of the block about its centre: point masses (element mass / 8) at the
+// nodes, computed here independently of the core.
+Eigen::Matrix3d lumped_inertia(double& mass) {
+  const double me = kRho * (kLx / kNx) * (kLy / kNy) * (kLz / kNz);
+  Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+  mass = 0.0;
+  for (int k = 0; k < kNz; ++k)
+    for (int j = 0; j < kNy; ++j)
+      for (int i = 0; i < kNx; ++i)
+        for (int c = 0; c < 8; ++c) {
+          const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
+          const Eigen::Vector3d r(-kLx / 2 + kLx * (i + di) / kNx, -kLy / 2 + kLy * (j + dj) / kNy,
+                                  -kLz / 2 + kLz * (k + dk) / kNz);
+          J += me / 8 * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+          mass += me / 8;
+        }
+  return J;
+}
+
+Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+double node_distance(const weft::Solver& s, int64_t a, int64_t b) {
+  const auto& x = s.x();
+  const int64_t i = s.node_index(a), j = s.node_index(b);
+  double d = 0.0;
+  for (int k = 0; k < 3; ++k) d += (x[3 * i + k] - x[3 * j + k]) * (x[3 * i + k] - x[3 * j + k]);
+  return std::sqrt(d);
+}
+
+}  // namespace
+
+TEST(RigidBody, free_tumbling_conserves_angular_momentum_and_energy) {
+  const double w = 100.0, h = 1e-4;  // h w = 0.01; 8 revolutions in 0.5 s
+  DeckBuilder d = rigid_block(0.5, h);
+  // Spin about the (1, 2, 3) axis through the centre: not a principal axis, the body tumbles.
+  d.fmt("*INITIAL_VELOCITY_GENERATION\n1,2,%g,0.5,0,0\n0,0,0,1,2,3", w);
+  weft::Model model = read(d);
+  weft::Solver s(model, plugins(), quiet_run());
+  auto b0 = s.rigid_bodies();
+  ASSERT_EQ(b0.size(), 1u);
+  double mass = 0.0;
+  const Eigen::Matrix3d J = lumped_inertia(mass);
+  EXPECT_NEAR(b0[0].mass, mass, 1e-12 * mass);
+  for (int k = 0; k < 9; ++k) EXPECT_NEAR(b0[0].inertia[k], J(k / 3, k % 3), 1e-12 * J.norm());
+  const Eigen::Vector3d om0 = w * Eigen::Vector3d(1, 2, 3).normalized();
+  const Eigen::Vector3d L0 = J * om0;
+  EXPECT_LT((vec(b0[0].angular_momentum) - L0).norm(), 1e-12 * L0.norm());
+  const double ke0 = 0.5 * om0.dot(J * om0) + 0.5 * mass * 0.25;
+  EXPECT_NEAR(b0[0].kinetic, ke0, 1e-12 * ke0);
+  EXPECT_NEAR(s.energies().kinetic, ke0, 1e-12 * ke0);
+  const double d0 = node_distance(s, 1, 24);
+  double worst_L = 0.0, worst_ke = 0.0, worst_rigid = 0.0, worst_om = 0.0;
+  weft::RunOptions o = quiet_run();
+  o.on_cycle = [&](const weft::Solver& sv) {
+    const auto b = sv.rigid_bodies()[0];
+    worst_L = std::max(worst_L, (vec(b.angular_momentum) - L0).norm() / L0.norm());
+    worst_ke = std::max(worst_ke, std::abs(b.kinetic - ke0) / ke0);
+    worst_rigid = std::max(worst_rigid, std::abs(node_distance(sv, 1, 24) - d0) / d0);
+    worst_om = std::max(worst_om, (vec(b.omega) - om0).norm() / w);
+  };
+  weft::Solver run(model, plugins(), o);
+  const auto res = run.run();
+  ASSERT_EQ(res.status, weft::RunResult::Status::completed) << res.message;
+  EXPECT_EQ(res.cycles, 5000);
+  EXPECT_LT(worst_L, 1e-13);
+  EXPECT_LT(worst_ke, 1e-6);
+  EXPECT_LT(worst_rigid, 1e-12);
+  // It does tumble: the angular velocity moves away from its initial direction.
+  EXPECT_GT(worst_om, 0.05);
+  // glstat's energy check sees no error; L = I(t) w with the rotated inertia.
+  EXPECT_LT(std::abs(res.energy_error_max), 1e-10);
+  const auto b = run.rigid_bodies()[0];
+  Eigen::Matrix3d I;
+  for (int k = 0; k < 9; ++k) I(k / 3, k % 3) = b.inertia[k];
+  EXPECT_LT((I * vec(b.omega) - vec(b.angular_momentum)).norm(), 1e-12 * L0.norm());
+  // The centre moves with its velocity (0.5 m/s along x).
+  EXPECT_NEAR(b.centre[0], 0.5 * res.time, 1e-12);
+  std::printf("tumbling block, 8 revolutions, h w = 0.01: |dL|/|L| %.2e, |dKE|/KE %.2e, "
+              "rigidity %.2e\n", worst_L, worst_ke, worst_rigid);
+}
+
+TEST(RigidBody, principal_axis_rotation_is_the_exact_discrete_solution) {
+  const double w = 50.0, h = 2e-4;  // h w = 0.01
+  DeckBuilder d = rigid_block(0.2, h);
+  d.fmt("*INITIAL_VELOCITY_GENERATION\n1,2,%g,0,0,0\n0,0,0,0,0,1", w);
+  weft::Model model = read(d);
+  weft::Solver s(model, plugins(), quiet_run());
+  const auto res = s.run();
+  ASSERT_EQ(res.status, weft::RunResult::Status::completed) << res.message;
+  const int64_t n = res.cycles;
+  const int64_t i = s.node_index(24);  // corner (lx/2, ly/2, lz/2)
+  const double ang = std::atan2(s.x()[3 * i + 1], s.x()[3 * i]) - std::atan2(kLy / 2, kLx / 2);
+  auto wrap = [](double a) { return std::remainder(a, 2.0 * M_PI); };
+  const double discrete = n * 2.0 * std::atan(0.5 * h * w);
+  EXPECT_LT(std::abs(wrap(ang - discrete)), 1e-10);
+  const double exact = w * s.time();
+  EXPECT_LT(std::abs(wrap(ang - exact)), exact * (h * w) * (h * w) / 12.0 * 1.01 + 1e-10);
+  EXPECT_NEAR(s.x()[3 * i + 2], kLz / 2, 1e-14);  // stays in its plane
+  double mass = 0.0;
+  const Eigen::Matrix3d J = lumped_inertia(mass);
+  EXPECT_NEAR(s.energies().kinetic, 0.5 * J(2, 2) * w * w, 1e-12 * J(2, 2) * w * w);
+}
+
+TEST(RigidBody, constant_force_gives_exact_uniform_acceleration) {
+  const double g = 9.81, h = 1e-3;
+  DeckBuilder d = rigid_block(0.3, h);
+  d.line("*DEFINE_CURVE\n9\n0,1\n100,1");
+  d.fmt("*LOAD_BODY_Z\n9,%g", g);
+  d.line("*INITIAL_VELOCITY_GENERATION\n1,2,0,2,0,0\n0,0,0,0,0,0");
+  weft::Model model = read(d);
+  weft::Solver s(model, plugins(), quiet_run());
+  const auto res = s.run();
+  ASSERT_EQ(res.status, weft::RunResult::Status::completed) << res.message;
+  const auto b = s.rigid_bodies()[0];
+  const double t = s.time();
+  EXPECT_NEAR(b.centre[2], -0.5 * g * t * t, 1e-12);
+  EXPECT_NEAR(b.centre[0], 2.0 * t, 1e-12);
+  // v^{n+1/2} after the last cycle's kick: -g (t + h/2).
+  EXPECT_NEAR(b.velocity[2], -g * (t + 0.5 * h), 1e-11);
+  // Kinetic energy at t^n = 1/2 M V^{n-1/2}.V^{n+1/2}, exactly the discrete value.
+  const double n = static_cast<double>(res.cycles);
+  const double ke = 0.5 * b.mass * (4.0 + g * g * h * h * (n * n - 0.25));
+  EXPECT_NEAR(res.energies.kinetic, ke, 1e-11 * ke);
+  // The energy error is the solver's booking of body-load work half a step ahead of the
+  // kinetic energy (1/2 F h v of the last step, O(h / t): the same for a deformable block,
+  // 2.7e-5 at its step of 1.2e-5); it is not the rigid body's.
+  EXPECT_LT(std::abs(res.energy_error), 0.6 * h / t * 1.5);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(b.omega[k], 0.0, 1e-12);
+}
+
+TEST(RigidBody, con1_con2_hold_translation_and_rotation) {
+  const double g = 9.81, w = 30.0, h = 2e-4;
+  // CMO = 1, CON1 = 3 (z fixed), CON2 = 4 (rotations about x and y fixed).
+  DeckBuilder d = rigid_block(0.1, h, "1,3,4");
+  d.line("*DEFINE_CURVE\n9\n0,1\n100,1");
+  d.fmt("*LOAD_BODY_Z\n9,%g", g);
+  d.fmt("*INITIAL_VELOCITY_GENERATION\n1,2,%g,1,0,3\n0,0,0,1,1,1", w);
+  weft::Model model = read(d);
+  weft::Solver s(model, plugins(), quiet_run());
+  const auto res = s.run();
+  ASSERT_EQ(res.status, weft::RunResult::Status::completed) << res.message;
+  const auto b = s.rigid_bodies()[0];
+  EXPECT_NEAR(b.centre[2], 0.0, 1e-15);  // z held despite the load and VZ = 3
+  EXPECT_NEAR(b.centre[0], 1.0 * s.time(), 1e-12);
+  const double wz = w / std::sqrt(3.0);
+  EXPECT_EQ(b.omega[0], 0.0);
+  EXPECT_EQ(b.omega[1], 0.0);
+  EXPECT_NEAR(b.omega[2], wz, 1e-12 * wz);
+  // Fixed-axis rotation about z: the exact Cayley angle per step.
+  const int64_t i = s.node_index(24);
+  const double ang = std::atan2(s.x()[3 * i + 1] - b.centre[1], s.x()[3 * i] - b.centre[0]) -
+                     std::atan2(kLy / 2, kLx / 2);
+  EXPECT_LT(std::abs(std::remainder(ang - res.cycles * 2.0 * std::atan(0.5 * h * wz), 2 * M_PI)), 1e-10);
+  EXPECT_NEAR(s.x()[3 * i + 2], kLz / 2, 1e-14);
+}
+
+TEST(RigidBody, part_inertia_overrides_mass_centre_inertia_and_velocity) {
+  const double h = 1e-3;
+  DeckBuilder d;
+  d.line("*KEYWORD").line("*CONTROL_TERMINATION").line("0.2");
+  d.fmt("*CONTROL_TIMESTEP\n%g,0.9", h);
+  // Centre 0.01 m off the mesh centre; inertia diag(1, 2, 3); VT (1, 0, 0), VR (0, 0, 5).
+  d.line("*PART_INERTIA").line("block").line("1,1,1");
+  d.line("0.01,0,0,10.0,0,0").line("1,0,0,2,0,3").line("1,0,0,0,0,5");
+  d.line("*SECTION_SOLID").line("1,1");
+  d.fmt("*MAT_RIGID\n1,%g,2e11,0.3", kRho);
+  d.brick(kNx, kNy, kNz, kLx, kLy, kLz, 1, 1, 1, -kLx / 2, -kLy / 2, -kLz / 2);
+  weft::Model model = read(d);
+  weft::Solver s(model, plugins(), quiet_run());
+  auto b0 = s.rigid_bodies()[0];
+  EXPECT_EQ(b0.mass, 10.0);
+  EXPECT_EQ(b0.centre[0], 0.01);
+  EXPECT_EQ(b0.inertia[0], 1.0);
+  EXPECT_EQ(b0.inertia[4], 2.0);
+  EXPECT_EQ(b0.inertia[8], 3.0);
+  const double ke = 0.5 * 10.0 * 1.0 + 0.5 * 3.0 * 25.0;
+  EXPECT_NEAR(s.energies().kinetic, ke, 1e-12 * ke);
+  EXPECT_NEAR(s.summary().parts[0].mass, 10.0, 0.0);
+  const auto res = s.run();
+  ASSERT_EQ(res.status, weft::RunResult::Status::completed) << res.message;
+  const auto b = s.rigid_bodies()[0];
+  EXPECT_NEAR(b.centre[0], 0.01 + s.time(), 1e-12);
+  EXPECT_NEAR(b.omega[2], 5.0, 1e-12);
+  EXPECT_NEAR(res.energies.kinetic, ke, 1e-10 * ke);
+  // The nodes turn about *PART_INERTIA's centre, not the mesh's: node 1 at (-0.15, -0.1, -0.05).
+  const int64_t i = s.node_index(1);
+  const double th = res.cycles * 2.0 * std::atan(0.5 * h * 5.0);
+  const double rx = -0.15 - 0.01, ry = -0.1;
+  EXPECT_NEAR(s.x()[3 * i], b.centre[0] + std::cos(th) * rx - std::sin(th) * ry, 1e-11);
+  EXPECT_NEAR(s.x()[3 * i + 1], b.centre[1] + std::sin(th) * rx + std::cos(th) * ry, 1e-11);
+}
+
+// A deformable elastic bar: the nodes of its two end faces form one *CONSTRAINED_NODAL_RIGID_BODY
+// with an extra node set... (nodal rigid bodies take mass and inertia from their nodal masses).
+TEST(RigidBody, nodal_rigid_body_spins_as_one_body) {
+  const double w = 20.0;
+  DeckBuilder d;
+  d.line("*KEYWORD").line("*CONTROL_TERMINATION").line("0.01");
+  d.line("*PART").line("bar").line("1,1,1");
+  d.line("*SECTION_SOLID").line("1,1");
+  d.line("*MAT_ELASTIC").line("1,7800,2e11,0.3");
+  d.brick(1, 1, 1, 0.1, 0.1, 0.1, 1, 1, 1, -0.05, -0.05, -0.05);
+  d.node_set(5, {1, 2, 3, 4, 5, 6, 7, 8});
+  d.line("*CONSTRAINED_NODAL_RIGID_BODY").line("77,0,5");
+  d.fmt("*INITIAL_VELOCITY_GENERATION\n1,2,%g,0,0,0\n0,0,0,1,1,0", w);
+  weft::Model model = read(d);
+  weft::Solver s(model, plugins(), quiet_run());
+  const auto b0 = s.rigid_bodies();
+  ASSERT_EQ(b0.size(), 1u);
+  EXPECT_EQ(b0[0].id, 77);
+  EXPECT_TRUE(b0[0].nodal);
+  const double m = 7800 * 1e-3;
+  EXPECT_NEAR(b0[0].mass, m, 1e-12 * m);
+  // 8 point masses m/8 at (+-0.05)^3: Ixx = m (0.05^2 + 0.05^2) = m / 200.
+  EXPECT_NEAR(b0[0].inertia[0], m / 200, 1e-12 * m / 200);
+  const Eigen::Vector3d L0 = vec(b0[0].angular_momentum);
+  const auto res = s.run();
+  ASSERT_EQ(res.status, weft::RunResult::Status::completed) << res.message;
+  const auto b = s.rigid_bodies()[0];
+  EXPECT_LT((vec(b.angular_momentum) - L0).norm(), 1e-12 * L0.norm());
+  // The element sees a rigid rotation only: no internal energy worth the name.
+  EXPECT_LT(res.energies.internal, 1e-9 * b.kinetic);
+  EXPECT_LT(std::abs(res.energy_error_max), 1e-8);
+}
+
+TEST(RigidBody, extra_nodes_join_the_body) {
+  DeckBuilder d = rigid_block(0.01, 1e-4);
+  // A free node 0.1 m beyond the block's +x face, made part of the rigid body.
+  d.line("*NODE").line("500,0.25,0,0");
+  d.line("*CONSTRAINED_EXTRA_NODES_NODE").line("1,500");
+  d.line("*INITIAL_VELOCITY_GENERATION\n1,2,10,0,0,0\n0,0,0,0,0,1");
+  weft::Model model = read(d);
+  weft::Solver s(model, plugins(), quiet_run());
+  EXPECT_EQ(s.rigid_bodies()[0].node_count, 25);
+  const auto res = s.run();
+  ASSERT_EQ(res.status, weft::RunResult::Status::completed) << res.message;
+  const int64_t i = s.node_index(500);
+  const double th = res.cycles * 2.0 * std::atan(0.5 * 1e-4 * 10.0);
+  EXPECT_NEAR(s.x()[3 * i], 0.25 * std::cos(th), 1e-12);
+  EXPECT_NEAR(s.x()[3 * i + 1], 0.25 * std::sin(th), 1e-12);
+}
+
+// A spinning rigid block (4x4x2 hexahedra, *MAT_RIGID, E and PR for the contact stiffness)
+// hits a free aluminium shell plate off-centre through penalty contact. No external force acts:
+// the plate's nodal momentum plus the body's M V stays the initial momentum to round-off.
+TEST(RigidBody, rigid_block_hits_plate_momentum_exact_energy_balanced) {
+  DeckBuilder d;
+  d.line("*KEYWORD").line("*CONTROL_TERMINATION").line("2e-5,0");
+  d.line("*PART").line("block").line("1,1,1");
+  d.line("*SECTION_SOLID").line("1,1");
+  d.line("*MAT_RIGID").line("1,7800,200e9,0.3");
+  d.brick(4, 4, 2, 4e-3, 4e-3, 2e-3, 1, 1, 1, -1e-3, -2e-3, 0.55e-3);
+  d.line("*PART").line("plate").line("2,2,2");
+  d.line("*SECTION_SHELL").line("2,2,1.0,1").line("1e-3,1e-3,1e-3,1e-3");
+  d.line("*MAT_ELASTIC").line("2,2700,70e9,0.33");
+  d.shell_grid(12, 12, 12e-3, 12e-3, 2, 1001, 1001, -6e-3, -6e-3);
+  // -50 m/s towards the plate and 2000 rad/s about x through the block's centre.
+  d.line("*INITIAL_VELOCITY_GENERATION\n1,2,2000,0,0,-50\n1e-3,0,1.55e-3,1,0,0");
+  d.line("*CONTACT_AUTOMATIC_SURFACE_TO_SURFACE\n1,2,3,3\n0.0,0.0\n1.0,1.0");
+  weft::Model model = read(d, "rigid_plate.k");
+  auto momentum = [](const weft::Solver& s) {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int64_t i = 0; i < s.n_nodes(); ++i)
+      if (s.rigid_bodies()[0].node_count > 0 && i >= s.node_index(1001))  // plate nodes
+        for (int k = 0; k < 3; ++k) p[k] += s.mass()[i] * s.v()[3 * i + k];
+    const auto b = s.rigid_bodies()[0];
+    for (int k = 0; k < 3; ++k) p[k] += b.mass * b.velocity[k];
+    return p;
+  };
+  weft::Solver s0(model, plugins(), quiet_run());
+  const Eigen::Vector3d p0 = momentum(s0);
+  const double ke0 = s0.energies().kinetic;
+  double worst = 0.0, plate_pz = 0.0;
+  auto o = quiet_run();
+  o.on_cycle = [&](const weft::Solver& s) {
+    worst = std::max(worst, (momentum(s) - p0).norm());
+    plate_pz = momentum(s)[2] - s.rigid_bodies()[0].mass * s.rigid_bodies()[0].velocity[2];
+  };
+  weft::Solver s(model, plugins(), o);
+  const auto res = s.run();
+  ASSERT_EQ(res.status, weft::RunResult::Status::completed) << res.message;
+  EXPECT_LT(worst, 1e-9 * p0.norm());
+  // The impact happened: the plate took a good part of the block's momentum.
+  EXPECT_LT(plate_pz, 0.2 * p0[2]);
+  const auto b = s.rigid_bodies()[0];
+  EXPECT_GT(b.velocity[2], -45.0);
+  EXPECT_LT(std::abs(res.energy_error_max), 0.02);
+  std::printf("rigid block on plate: |dp| %.2e of |p0| %.3e, block vz %.3f m/s, plate pz %.3e, "
+              "KE %.4e -> %.4e, energy error max %.2e\n", worst, p0.norm(), b.velocity[2],
+              plate_pz, ke0, res.energies.kinetic, res.energy_error_max);
+}
+
+TEST(RigidBody, non_rigid_initial_velocity_is_refused) {
+  DeckBuilder d = rigid_block(0.01, 1e-4);
+  d.node_set(3, {1, 2});
+  d.line("*INITIAL_VELOCITY").line("3").line("5,0,0");
+  weft::Model model = read(d, "nonrigid.k");
+  try {
+    weft::Solver s(model, plugins(), quiet_run());
+    FAIL() << "accepted";
+  } catch (const weft::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("nonrigid.k:"), std::string::npos) << m;
+    EXPECT_NE(m.find("not a rigid-body velocity field"), std::string::npos) << m;
+  }
+}
+
+TEST(RigidBody, run_state_of_rigid_model_refuses_restart) {
+  DeckBuilder d = rigid_block(0.01, 1e-4);
+  weft::Model model = read(d);
+  weft::Solver s(model, plugins(), quiet_run());
+  const weft::RunState st = s.take_state();
+  EXPECT_FALSE(st.resumable);
+  EXPECT_NE(st.not_resumable.find("rigid bodies"), std::string::npos);
+  weft::Solver s2(model, plugins(), quiet_run());
+  EXPECT_THROW(s2.restore_state(st), weft::RunStateError);
+}
+
+TEST(RigidBody, spc_on_rigid_node_is_refused) {
+  DeckBuilder d = rigid_block(0.01, 1e-4);
+  d.line("*BOUNDARY_SPC_NODE").line("1,0,1,1,1");
+  weft::Model model = read(d);
+  EXPECT_THROW(weft::Solver(model, plugins(), quiet_run()), weft::InputError);
+}
+
+// Keyword errors: each names the file, the line of the field, the keyword and the field.
+struct BadCard {
+  std::string card2, card3, extra, field, needle;
+  int line;  // deck line of the offending card
+};
+
+TEST(RigidBody, keyword_errors_name_file_line_keyword_field) {
+  // Deck lines: 1 *KEYWORD, 2-3 termination, 4-5 timestep, 6-8 part, 9-10 section,
+  // 11 *MAT_RIGID, 12 card 1, 13 card 2, 14 card 3.
+  const BadCard cases[] = {
+      {"2,0,0", "", "", "CMO", "CMO = 2", 13},
+      {"-1,0,0", "", "", "CMO", "CMO = -1 not implemented", 13},
+      {"1,8,0", "", "", "CON1", "CON1 = 8", 13},
+      {"1,0,7.5", "", "", "CON2", "CON2 = 7.5", 13},
+      {"0,0,0", "1.0", "", "LCO", "LCO = 1 not implemented", 14},
+      {"0,0,0", "0,0,0,0,0,2", "", "V3", "V3 = 2 not implemented", 14},
+  };
+  for (const auto& c : cases) {
+    DeckBuilder d = rigid_block(0.01, 1e-4, c.card2, c.card3);
+    try {
+      weft::ReadOptions ro;
+      ro.validate = true;
+      weft::read_deck_text(d.text() + "*END\n", "bad_rigid.k", *plugins(), ro);
+      ADD_FAILURE() << c.needle << ": accepted";
+    } catch (const weft::InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("bad_rigid.k:" + std::to_string(c.line) + ": *MAT_RIGID"), std::string::npos) << m;
+      EXPECT_NE(m.find(c.needle), std::string::npos) << m;
+    }
+  }
+  {
+    // N (coupling) on card 1.
+    DeckBuilder d;
+    d.line("*KEYWORD").line("*MAT_RIGID").line("1,7800,2e11,0.3,1");
+    try {
+      weft::ReadOptions ro;
+      ro.validate = true;
+      weft::read_deck_text(d.text() + "*END\n", "bad_n.k", *plugins(), ro);
+      ADD_FAILURE() << "N accepted";
+    } catch (const weft::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("bad_n.k:3: *MAT_RIGID 1: N = 1 not implemented"),
+                std::string::npos) << e.what();
+    }
+  }
+  struct KwCase {
+    std::string text, needle;
+  };
+  const KwCase kw[] = {
+      {"*PART_INERTIA\nblock\n1,1,1\n0,0,0,10,1,0\n1,0,0,1,0,1\n0,0,0,0,0,0\n",
+       "kw.k:5: *PART_INERTIA 1: IRCS = 1 not implemented"},
+      {"*PART_INERTIA\nblock\n1,1,1\n0,0,0,0,0,0\n1,0,0,1,0,1\n0,0,0,0,0,0\n",
+       "kw.k:5: *PART_INERTIA 1: TM = 0"},
+      {"*PART_INERTIA\nblock\n1,1,1\n0,0,0,1,0,0\n", "*PART_INERTIA 1: card 4 (IXX"},
+      {"*CONSTRAINED_NODAL_RIGID_BODY\n7,3,5\n", "kw.k:3: *CONSTRAINED_NODAL_RIGID_BODY 7: CID = 3 not implemented"},
+      {"*CONSTRAINED_NODAL_RIGID_BODY\n7,0,5,0,0,1\n", "kw.k:3: *CONSTRAINED_NODAL_RIGID_BODY 7: DRFLAG = 1 not implemented"},
+      {"*CONSTRAINED_NODAL_RIGID_BODY\n7,0,5,0,0,0,1\n", "RRFLAG = 1 not implemented"},
+      {"*CONSTRAINED_NODAL_RIGID_BODY\n7,0,5,9\n", "PNODE = 9 not implemented"},
+      {"*CONSTRAINED_NODAL_RIGID_BODY_INERTIA\n7,0,5\n", "kw.k:2: *CONSTRAINED_NODAL_RIGID_BODY_INERTIA: option _INERTIA not implemented"},
+      {"*CONSTRAINED_EXTRA_NODES_NODE\n0,5\n", "kw.k:3: *CONSTRAINED_EXTRA_NODES_NODE 0: PID = 0"},
+  };
+  for (const auto& c : kw) {
+    try {
+      weft::read_deck_text("*KEYWORD\n" + c.text + "*END\n", "kw.k", *plugins());
+      ADD_FAILURE() << c.needle << ": accepted";
+    } catch (const weft::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.needle), std::string::npos) << e.what();
+    }
+  }
+}
