@@ -449,3 +449,107 @@ TEST(RigidBody, keyword_errors_name_file_line_keyword_field) {
     }
   }
 }
+
+// A rigid plate of bending shells (shell_bt, NIP 3: nodes with rotational dofs) tumbling: the
+// body takes the translational lumped masses (a flat body: Izz = Ixx + Iyy), the nodes'
+// angular velocities follow the body's.
+TEST(RigidBody, rigid_shell_plate_tumbles_freely) {
+  const double h = 1e-4;
+  DeckBuilder d;
+  d.line("*KEYWORD").line("*CONTROL_TERMINATION").line("0.1");
+  d.fmt("*CONTROL_TIMESTEP\n%g,0.9", h);
+  d.line("*PART").line("plate").line("1,1,1");
+  d.line("*SECTION_SHELL").line("1,2,1.0,3").line("2e-3,2e-3,2e-3,2e-3");
+  d.line("*MAT_RIGID").line("1,7800,2e11,0.3");
+  d.shell_grid(4, 2, 0.4, 0.2, 1, 1, 1, -0.2, -0.1);
+  d.line("*INITIAL_VELOCITY_GENERATION\n1,2,40,0,0,0\n0,0,0,1,1,1");
+  weft::Model model = read(d);
+  weft::Solver s(model, plugins(), quiet_run());
+  const auto b0 = s.rigid_bodies()[0];
+  EXPECT_NEAR(b0.mass, 7800 * 0.4 * 0.2 * 2e-3, 1e-12);
+  EXPECT_NEAR(b0.inertia[8], b0.inertia[0] + b0.inertia[4], 1e-12 * b0.inertia[8]);
+  const Eigen::Vector3d L0 = vec(b0.angular_momentum);
+  const double ke0 = b0.kinetic;
+  const auto res = s.run();
+  ASSERT_EQ(res.status, weft::RunResult::Status::completed) << res.message;
+  const auto b = s.rigid_bodies()[0];
+  EXPECT_LT((vec(b.angular_momentum) - L0).norm(), 1e-13 * L0.norm());
+  EXPECT_NEAR(b.kinetic, ke0, 1e-10 * ke0);
+  EXPECT_NEAR(res.energies.kinetic, ke0, 1e-10 * ke0);
+  EXPECT_LT(std::abs(res.energy_error_max), 1e-9);
+}
+
+// A deformable elastic bar shares its end nodes with a rigid block that starts at 5 m/s along
+// the bar: the block drags the bar. No external force: the bar's nodal momentum plus the body's
+// stays the initial one to round-off; the energy goes into the bar's strain without error.
+TEST(RigidBody, rigid_block_drags_attached_deformable_bar) {
+  DeckBuilder d;
+  d.line("*KEYWORD").line("*CONTROL_TERMINATION").line("1e-4");
+  d.line("*PART").line("block").line("1,1,1");
+  d.line("*SECTION_SOLID").line("1,1");
+  d.line("*MAT_RIGID").line("1,7800,2e11,0.3");
+  d.brick(1, 1, 1, 0.02, 0.02, 0.02, 1, 1, 1, -0.02, -0.01, -0.01);
+  // Bar x in [0, 0.1]: nodes 2, 4, 6, 8 of the block are its first face (x = 0).
+  d.line("*PART").line("bar").line("2,1,2");
+  d.line("*MAT_ELASTIC").line("2,2700,70e9,0.33");
+  d.line("*NODE");
+  int id = 101;
+  for (int i = 1; i <= 10; ++i)
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j) d.fmt("%d,%.17g,%.17g,%.17g", id++, 0.01 * i, -0.01 + 0.02 * j, -0.01 + 0.02 * k);
+  auto face = [](int i) {  // node ids of the bar face x = 0.01 i (i = 0: the block's face)
+    if (i == 0) return std::array<int, 4>{2, 4, 8, 6};
+    const int b = 101 + 4 * (i - 1);
+    return std::array<int, 4>{b, b + 1, b + 3, b + 2};
+  };
+  d.line("*ELEMENT_SOLID");
+  for (int i = 0; i < 10; ++i) {
+    const auto a = face(i), c = face(i + 1);
+    d.fmt("%d,2,%d,%d,%d,%d,%d,%d,%d,%d", 100 + i, a[0], c[0], c[1], a[1], a[3], c[3], c[2], a[2]);
+  }
+  d.line("*INITIAL_VELOCITY_GENERATION\n1,2,0,5,0,0\n0,0,0,0,0,0");
+  weft::Model model = read(d, "drag.k");
+  auto momentum = [](const weft::Solver& s) {
+    double p = 0.0;
+    for (int64_t i = s.node_index(101); i < s.n_nodes(); ++i) p += s.mass()[i] * s.v()[3 * i];
+    return p + s.rigid_bodies()[0].mass * s.rigid_bodies()[0].velocity[0];
+  };
+  weft::Solver s0(model, plugins(), quiet_run());
+  const double p0 = momentum(s0);
+  double worst = 0.0;
+  auto o = quiet_run();
+  o.on_cycle = [&](const weft::Solver& s) { worst = std::max(worst, std::abs(momentum(s) - p0)); };
+  weft::Solver s(model, plugins(), o);
+  const auto res = s.run();
+  ASSERT_EQ(res.status, weft::RunResult::Status::completed) << res.message;
+  EXPECT_LT(worst, 1e-12 * std::abs(p0));
+  EXPECT_LT(s.rigid_bodies()[0].velocity[0], 4.99);  // the bar holds the block back
+  EXPECT_GT(res.energies.internal, 1e-3 * res.energies.kinetic);
+  // The largest error is the impulsive start's (the block jumps to 5 m/s against a bar at
+  // rest): 6.45e-3, reached within the first 0.2 us (measured by shortening ENDTIM); then it
+  // stays near 6e-4.
+  EXPECT_LT(std::abs(res.energy_error_max), 1e-2);
+  EXPECT_LT(std::abs(res.energy_error), 2e-3);
+  std::printf("rigid block dragging a bar: |dp|/p %.2e, block vx %.4f, internal %.3e J, "
+              "energy error max %.2e, at the end %.2e\n", worst / std::abs(p0),
+              s.rigid_bodies()[0].velocity[0], res.energies.internal, res.energy_error_max,
+              res.energy_error);
+}
+
+TEST(RigidBody, part_inertia_of_deformable_part_is_refused) {
+  DeckBuilder d;
+  d.line("*KEYWORD").line("*CONTROL_TERMINATION").line("1e-4");
+  d.line("*PART_INERTIA").line("block").line("1,1,1");
+  d.line("0,0,0,10.0,0,0").line("1,0,0,2,0,3").line("0,0,0,0,0,0");
+  d.line("*SECTION_SOLID").line("1,1");
+  d.line("*MAT_ELASTIC").line("1,7800,2e11,0.3");
+  d.brick(1, 1, 1, 0.1, 0.1, 0.1, 1);
+  weft::Model model = read(d, "pi.k");
+  try {
+    weft::Solver s(model, plugins(), quiet_run());
+    FAIL() << "accepted";
+  } catch (const weft::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("pi.k:7: *PART_INERTIA 1: *PART_INERTIA of a part that is not of *MAT_RIGID"),
+              std::string::npos) << e.what();
+  }
+}
