@@ -135,11 +135,12 @@ TEST(KeywordErrors, UnimplementedOptionsAndValues) {
 // warn; --allow-unsupported turns the errors into warnings; --strict makes every warning an error.
 TEST(KeywordErrors, UnknownKeywordIsAnErrorOutputOnlyWarns) {
   const std::string deck =
-      "*KEYWORD\n*CONTROL_ENERGY\n         2\n*LOAD_SEGMENT\n         1       1.0\n"
+      "*KEYWORD\n*CONTROL_ENERGY\n         2\n*CASE_BEGIN_1\n         1       1.0\n"
       "*CONTROL_BULK_VISCOSITY\n       1.5\n*NODE\n       1\n*END\n";
   auto e = read_errors(deck);
   ASSERT_EQ(e.size(), 2u);
-  EXPECT_EQ(e[0], "deck.k:4: *LOAD_SEGMENT: not implemented: pressure on segments is not implemented");
+  EXPECT_EQ(e[0], "deck.k:4: *CASE_BEGIN_1: not implemented: load cases (*CASE_BEGIN_n ... *CASE_END_n): weft runs "
+                  "one case; the contents would apply to every case");
   EXPECT_EQ(e[1], "deck.k:6: *CONTROL_BULK_VISCOSITY: keyword not implemented by weft (weft check "
                   "--keywords lists what it reads)");
   weft::ReadOptions allow;
@@ -148,8 +149,9 @@ TEST(KeywordErrors, UnknownKeywordIsAnErrorOutputOnlyWarns) {
   ASSERT_EQ(m.warnings.size(), 3u);
   EXPECT_EQ(m.warnings[0], "deck.k:2: *CONTROL_ENERGY: ignored: which energies LS-DYNA computes for "
                            "output; weft computes all of them");
-  EXPECT_EQ(m.warnings[1], "deck.k:4: *LOAD_SEGMENT: not implemented: pressure on segments is not "
-                           "implemented; ignored (--allow-unsupported)");
+  EXPECT_EQ(m.warnings[1], "deck.k:4: *CASE_BEGIN_1: not implemented: load cases (*CASE_BEGIN_n ... "
+                           "*CASE_END_n): weft runs one case; the contents would apply to every case; ignored "
+                           "(--allow-unsupported)");
   EXPECT_EQ(m.nodes.size(), 1u);
   weft::ReadOptions strict;
   strict.strict = true;

@@ -321,7 +321,7 @@ TEST(KeywordInput, KeywordTableListsWhatTheReaderDoes) {
         "    ORIEN      refused unless blank or 1", "    ENMASS     refused unless blank or 0",
         "    XPENE      refused unless blank or 4", "    BT         implemented",
         "    DT         implemented, default 1e+20", "    SAPR       ignored: LS-DYNA output only",
-        "    HISV       refused unless blank or 0", "*CASE_...  refused", "*LOAD_SEGMENT_...  refused",
+        "    HISV       refused unless blank or 0", "*CASE_...  refused", "*LOAD_SEGMENT  read",
         "*DATABASE_...  ignored, a warning", "*MAT_ELASTIC = *MAT_001 [_TITLE]  plugin fake_elastic"})
     EXPECT_NE(t.find(want), std::string::npos) << want;
 }

@@ -16,3 +16,7 @@ weft_add_test(NAME test_run_state LABEL verification SOURCES
 # shell_bt (Belytschko-Tsay bending shell) against Kirchhoff/Mindlin/Timoshenko closed forms.
 weft_add_test(NAME test_shell_bt LABEL verification SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/test_shell_bt.cpp)
+# Loads, lumped masses, geometric rigid walls, generated sets, ICID (core/src/io/keywords_loads,
+# core/src/time/applied_loads) against closed forms.
+weft_add_test(NAME test_loads LABEL verification SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/test_loads.cpp)

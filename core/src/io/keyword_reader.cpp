@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "io/card_reader.h"
+#include "io/keywords_loads.h"
 #include "model/validate.h"
 
 namespace weft {
@@ -111,7 +112,7 @@ constexpr FieldDef kInitVel2[] = {{"VX", R, 10},  {"VY", R, 10},  {"VZ", R, 10},
 constexpr FieldDef kVelGen1[] = {{"ID", I, 10}, {"STYP", I, 10, AP, 1}, {"OMEGA", R, 10},
                                  {"VX", R, 10}, {"VY", R, 10},   {"VZ", R, 10},
                                  {"IVATN", I, 10, RF, 0, "no slave-node velocities of rigid bodies"},
-                                 {"ICID", I, 10, RF, 0, "no local coordinate systems"}};
+                                 {"ICID", I, 10, AP, 0, "VX VY VZ and NX NY NZ in that *DEFINE_COORDINATE_ system; XC YC ZC global"}};
 constexpr FieldDef kVelGen2[] = {{"XC", R, 10}, {"YC", R, 10}, {"ZC", R, 10},
                                  {"NX", R, 10}, {"NY", R, 10}, {"NZ", R, 10},
                                  {"PHASE", I, 10, RF, 0, "no dynamic relaxation"},
@@ -396,10 +397,13 @@ struct Cursor {
   }
 };
 
-class Reader {
+// KeywordContext: what the handlers of other files (keywords_loads.cpp) use; the members of
+// the same names below implement it.
+class Reader : public KeywordContext {
  public:
   Reader(Model& m, const Registry& reg, const ReadOptions& opt, Diagnostics& d)
       : m_(m), reg_(reg), opt_(opt), d_(d) {}
+  Model& model() override { return m_; }
 
   void run(const std::vector<KeywordBlock>& blocks, const std::vector<int>& scope_parents) {
     params_.set_scope_parents(scope_parents);
@@ -890,6 +894,7 @@ void Reader::finish() {
     if (m_.termination.endtim > 0.0)
       m_.output.d3plot_dt = m_.termination.endtim / static_cast<double>(d3plot_npltc_);
   }
+  finish_loads(m_, d_);  // coordinate systems, ICID velocities, generated sets
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1627,9 +1632,11 @@ void read_velocity_generation(Reader& r, const KeywordBlock& b, const Options&) 
     const int64_t styp = c.integer("STYP", 1);
     iv.omega = c.real("OMEGA", 0.0);
     iv.v = {c.real("VX", 0.0), c.real("VY", 0.0), c.real("VZ", 0.0)};
+    const int64_t icid = c.integer("ICID", 0);
     iv.loc = r.loc(b, l->number);
     const std::string ent = std::to_string(iv.id);
     r.report(b, c, ent);
+    if (icid > 0) r.m_.loads.velocity_cid.emplace_back(r.m_.initial_velocities.size(), icid);
     // ID 0: STYP is ignored and every node gets the velocity (manual).
     if (iv.id == 0) iv.target = InitialVelocity::Target::all_nodes;
     else if (styp == 1) iv.target = InitialVelocity::Target::part_set;
@@ -2303,7 +2310,7 @@ constexpr KeywordUse kRead = KeywordUse::read, kOutput = KeywordUse::output,
 //     cross sections, ...), *CONTROL_OUTPUT, *CONTROL_ENERGY (which energies LS-DYNA computes
 //     for its output; weft computes all of them), *CONTROL_MPP_... and *CONTROL_PARALLEL (how
 //     LS-DYNA decomposes the run). Keywords known to change the model and refused with a reason
-//     have kRefused rows (*CASE, *LOAD_SEGMENT, ...).
+//     have kRefused rows (*CASE, ...).
 const std::vector<HandlerEntry>& handler_table() {
   static const std::vector<HandlerEntry> table = {
       {"", {}, read_material, kRead, "materials: the card layouts of the material plugins"},
@@ -2402,6 +2409,54 @@ const std::vector<HandlerEntry>& handler_table() {
       {"*LOAD_BODY_X", {}, read_load_body_x, kRead, "base acceleration along x", {{"card 1", kLoadBody}}},
       {"*LOAD_BODY_Y", {}, read_load_body_y, kRead, "base acceleration along y", {{"card 1", kLoadBody}}},
       {"*LOAD_BODY_Z", {}, read_load_body_z, kRead, "base acceleration along z", {{"card 1", kLoadBody}}},
+      // Loads, lumped masses, geometric walls, coordinate systems, boxes and generated sets:
+      // handlers and layouts in keywords_loads.cpp / .h.
+      {"*LOAD_NODE", {"POINT", "SET"}, read_load_node, kRead, "nodal forces SF x curve(t) along x, y, z (of CID)",
+       {{"each line", loads_layout::kLoadNode}}},
+      {"*LOAD_SEGMENT", {}, read_load_segment, kRead, "pressure on a segment, following its current area and normal",
+       {{"each line", loads_layout::kLoadSegment}}},
+      {"*LOAD_SEGMENT_SET", {}, read_load_segment_set, kRead, "pressure on the segments of a set",
+       {{"each line", loads_layout::kLoadSegmentSet}}},
+      {"*LOAD_SHELL", {"ELEMENT", "SET"}, read_load_shell, kRead, "pressure on shells (against their normal)",
+       {{"each line", loads_layout::kLoadShell}}},
+      {"*ELEMENT_MASS", {"NODE", "SET"}, read_element_mass, kRead,
+       "lumped mass on a node; _NODE_SET: MASS shared equally by the nodes of the set", {{"each line", loads_layout::kElementMass}}},
+      {"*INITIAL_VELOCITY_NODE", {}, read_initial_velocity_node, kRead, "initial velocity of one node",
+       {{"each line", loads_layout::kInitVelNode}}},
+      {"*RIGIDWALL_GEOMETRIC", {"FLAT", "PRISM", "CYLINDER", "SPHERE", "ID"}, read_rigidwall_geometric, kRead,
+       "stationary stonewalls of these shapes (convex side); _MOTION, _INTERIOR, _DISPLAY refused",
+       {{"card 1", loads_layout::kGeomWall1}, {"card 2", loads_layout::kGeomWall2}, {"card 3 FLAT", loads_layout::kWallFlat},
+        {"card 3 PRISM", loads_layout::kWallPrism}, {"card 3 CYLINDER", loads_layout::kWallCylinder},
+        {"card 3 SPHERE", loads_layout::kWallSphere}}},
+      {"*DEFINE_BOX", {"TITLE"}, read_define_box, kRead, "boxes (for sets and walls)", {{"each box", loads_layout::kBox}}},
+      {"*DEFINE_COORDINATE_NODES", {"TITLE"}, read_define_coordinate_nodes, kRead, "local system from three nodes",
+       {{"card 1", loads_layout::kCoordNodes}}},
+      {"*DEFINE_COORDINATE_VECTOR", {"TITLE"}, read_define_coordinate_vector, kRead, "local system from two vectors",
+       {{"card 1", loads_layout::kCoordVector}}},
+      {"*DEFINE_COORDINATE_SYSTEM", {"TITLE"}, read_define_coordinate_system, kRead, "local system from three points",
+       {{"card 1", loads_layout::kCoordSystem1}, {"card 2", loads_layout::kCoordSystem2}}},
+      {"*SET_NODE_LIST_GENERATE", {"TITLE"}, read_set_node_generate, kRead, "node sets from id ranges (ids that exist)",
+       {{"card 1", loads_layout::kSetHead}, {"ranges", loads_layout::kRanges}}},
+      {"*SET_PART_LIST_GENERATE", {"TITLE"}, read_set_part_generate, kRead, "part sets from id ranges",
+       {{"card 1", loads_layout::kSetHead}, {"ranges", loads_layout::kRanges}}},
+      {"*SET_SHELL_LIST_GENERATE", {"TITLE"}, read_set_shell_generate, kRead, "shell sets from id ranges",
+       {{"card 1", loads_layout::kSetHead}, {"ranges", loads_layout::kRanges}}},
+      {"*SET_SOLID_LIST_GENERATE", {"TITLE"}, read_set_solid_generate, kRead, "solid sets from id ranges",
+       {{"card 1", loads_layout::kSetSolidHead}, {"ranges", loads_layout::kRanges}}},
+      {"*SET_NODE_GENERAL", {"TITLE"}, read_set_node_general, kRead, "node sets by rules, in card order",
+       {{"card 1", loads_layout::kSetHead}, {"rules", loads_layout::kGeneral}}},
+      {"*SET_PART_GENERAL", {"TITLE"}, read_set_part_general, kRead, "part sets by rules",
+       {{"card 1", loads_layout::kSetHead}, {"rules", loads_layout::kGeneral}}},
+      {"*SET_SHELL_GENERAL", {"TITLE"}, read_set_shell_general, kRead, "shell sets by rules (BOX: centroid in the box)",
+       {{"card 1", loads_layout::kSetHead}, {"rules", loads_layout::kGeneral}}},
+      {"*SET_SOLID_GENERAL", {"TITLE"}, read_set_solid_general, kRead, "solid sets by rules (BOX: centroid in the box)",
+       {{"card 1", loads_layout::kSetSolidHead}, {"rules", loads_layout::kGeneral}}},
+      {"*SET_NODE_ADD", {"TITLE"}, read_set_node_add, kRead, "union of node sets", {{"card 1", loads_layout::kSetHead}, {"sets", loads_layout::kAdd}}},
+      {"*SET_PART_ADD", {"TITLE"}, read_set_part_add, kRead, "union of part sets", {{"card 1", loads_layout::kSetHead}, {"sets", loads_layout::kAdd}}},
+      {"*SET_SHELL_ADD", {"TITLE"}, read_set_shell_add, kRead, "union of shell sets", {{"card 1", loads_layout::kSetHead}, {"sets", loads_layout::kAdd}}},
+      {"*SET_SOLID_ADD", {"TITLE"}, read_set_solid_add, kRead, "union of solid sets", {{"card 1", loads_layout::kSetSolidHead}, {"sets", loads_layout::kAdd}}},
+      {"*SET_SHELL", {"LIST", "TITLE"}, read_set_shell, kRead, "shell sets", {{"card 1", loads_layout::kSetHead}, {"members", loads_layout::kElemIds}}},
+      {"*SET_SOLID", {"LIST", "TITLE"}, read_set_solid, kRead, "solid sets", {{"card 1", loads_layout::kSetSolidHead}, {"members", loads_layout::kElemIds}}},
       // Read in a first pass (Reader::run); rows here for the table and --keywords.
       {"*PARAMETER", {"LOCAL", "GLOBAL", "EXPRESSION", "DUPLICATION"}, read_ignored, kRead,
        "&name values; _LOCAL: seen in its file and the files it includes (_DUPLICATION: warning)",
@@ -2414,9 +2469,6 @@ const std::vector<HandlerEntry>& handler_table() {
       {"*CASE", {}, read_ignored, kRefused,
        "load cases (*CASE_BEGIN_n ... *CASE_END_n): weft runs one case; the contents would apply to every case",
        {}, true},
-      {"*LOAD_SEGMENT", {}, read_ignored, kRefused, "pressure on segments is not implemented", {}, true},
-      {"*LOAD_NODE", {}, read_ignored, kRefused, "nodal point loads are not implemented", {}, true},
-      {"*LOAD_SHELL", {}, read_ignored, kRefused, "shell pressure loads are not implemented", {}, true},
   };
   return table;
 }

@@ -18,6 +18,12 @@ struct SourceLoc {
   std::string keyword;  // upper case, without options, e.g. "*MAT_PLASTIC_KINEMATIC"
   std::string str() const { return file + ":" + std::to_string(line); }
 };
+}  // namespace weft
+
+// Loads, lumped masses, geometric walls, generated sets: they need SourceLoc.
+#include "model/loads.h"
+
+namespace weft {
 
 struct Node {
   int64_t id = 0;
@@ -154,10 +160,12 @@ struct PrescribedMotion {
 };
 
 struct InitialVelocity {
-  // *INITIAL_VELOCITY: node set (0 = all nodes); *INITIAL_VELOCITY_GENERATION: part/part set/node set.
-  enum class Target { node_set, all_nodes, part, part_set } target = Target::node_set;
+  // *INITIAL_VELOCITY: node set (0 = all nodes); *INITIAL_VELOCITY_GENERATION: part/part set/node set;
+  // *INITIAL_VELOCITY_NODE: one node (node), with angular velocity w (VXR VYR VZR).
+  enum class Target { node_set, all_nodes, part, part_set, node } target = Target::node_set;
   int64_t id = 0;
   std::array<double, 3> v{};
+  std::array<double, 3> w{};
   double omega = 0.0;                   // angular velocity about the axis (GENERATION)
   std::array<double, 3> center{}, axis{};
   SourceLoc loc;
@@ -298,6 +306,7 @@ struct Model {
   std::vector<TieBreak> tie_breaks;
   ControlContact control_contact;
   std::vector<BodyLoad> body_loads;
+  LoadsModel loads;  // nodal and pressure loads, lumped masses, geometric walls, generated sets
   DampingGlobal damping;
   ControlTimestep timestep;
   ControlTermination termination;

@@ -1,5 +1,7 @@
 #include "model/validate.h"
 
+#include "io/keywords_loads.h"
+
 #include "material/add_erosion.h"
 #include "material/eos.h"
 #include "material/material_setup.h"
@@ -539,6 +541,7 @@ void validate_model(const Model& m, const Registry& reg, Diagnostics& d) {
     const char* field = gen ? "ID" : "NSID";
     switch (iv.target) {
       case InitialVelocity::Target::all_nodes: break;
+      case InitialVelocity::Target::node: need_node(iv.loc, ent, "NID", iv.id); break;
       case InitialVelocity::Target::node_set: need_node_set(iv.loc, ent, field, iv.id); break;
       case InitialVelocity::Target::part:
         if (!parts.count(iv.id))
@@ -713,6 +716,7 @@ void validate_model(const Model& m, const Registry& reg, Diagnostics& d) {
   if (m.timestep.lctm != 0) need_curve(m.timestep.loc, "", "LCTM", m.timestep.lctm);
   for (int64_t n : m.output.history_nodes) need_node(m.output.history_loc, "", "ID", n);
   for (int64_t s : m.output.history_node_sets) need_node_set(m.output.history_loc, "", "ID", s);
+  validate_loads(m, d);  // loads, lumped masses, geometric walls (io/keywords_loads.cpp)
 }
 
 }  // namespace weft

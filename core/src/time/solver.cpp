@@ -26,6 +26,7 @@
 #include "model/validate.h"
 #include "params/resolve.h"
 #include "plugin/loader.h"
+#include "time/applied_loads.h"
 #include "time/energy_check.h"
 #include "time/run_state.h"
 #include "weft/plugin.h"
@@ -177,6 +178,9 @@ struct Solver::Impl {
     double sf = 1.0;
   };
   std::vector<BodyLoadRun> body_loads;
+  // *LOAD_NODE, *LOAD_SEGMENT, *LOAD_SHELL, *ELEMENT_MASS, *RIGIDWALL_GEOMETRIC (applied_loads.h).
+  AppliedLoads loads;
+  std::vector<AppliedLoads::WallKick> wall_kicks;
   // Tied nodes (tied contacts and tie-breaks): slave force and mass go to the masters.
   std::vector<TiedNode> tied;
   std::vector<double> tie_mass;              // [n] slave mass carried by each master node
@@ -356,6 +360,7 @@ void Solver::Impl::setup() {
 
   // The stages skip what failed and go on, so that every setup error (an element inverted in
   // the initial geometry, an untieable node, a contact plugin's refusal) comes in one report.
+  loads.setup(model, node_of, curves, x0, d);
   setup_groups(d);
   init_elements(d);
   setup_boundary(d);
@@ -607,6 +612,7 @@ void Solver::Impl::init_elements(Diagnostics& d) {
     for (int64_t i = 0; i < g.n * g.npe; ++i)
       incidence[fill[g.conn[i]]++] = static_cast<int64_t>(g.force_offset) + 3 * i;
 
+  loads.add_mass(m);  // *ELEMENT_MASS, before massless nodes are held
   // Nodes with no element (free masses) need a mass to move; LS-DYNA refuses massless nodes
   // that are used, weft gives unused ones no mass and holds them.
   for (int64_t i = 0; i < nn; ++i)
@@ -715,6 +721,7 @@ void Solver::Impl::setup_boundary(Diagnostics& d) {
         for (int64_t i = 0; i < nn; ++i) ns.push_back(static_cast<int32_t>(i));
         break;
       case T::node_set: ns = nodes_of_set(iv.id, iv.loc); break;
+      case T::node: ns = one_node(iv.id, iv.loc); break;
       case T::part: ns = nodes_of_parts({iv.id}); break;
       case T::part_set: {
         auto it = psets.find(iv.id);
@@ -744,6 +751,15 @@ void Solver::Impl::setup_boundary(Diagnostics& d) {
       // velocity (without it the fibres would lag and bend at the first cycle).
       if (iv.omega != 0.0 && al > 0.0 && rot_inertia[i] > 0.0)
         for (int k = 0; k < 3; ++k) w[3 * i + k] = iv.omega * ax[k] / al;
+      // *INITIAL_VELOCITY_NODE VXR..VZR: only nodes with rotational dofs can take them.
+      if (iv.w[0] != 0.0 || iv.w[1] != 0.0 || iv.w[2] != 0.0) {
+        if (rot_inertia[i] > 0.0)
+          for (int k = 0; k < 3; ++k) w[3 * i + k] = iv.w[k];
+        else
+          d.error(iv.loc, std::to_string(iv.id),
+                  "VXR VYR VZR: node " + std::to_string(iv.id) +
+                      " has no rotational dofs (only nodes of bending shells, shell_bt, have)");
+      }
     }
   }
   for (int64_t i = 0; i < 3 * nn; ++i) {
@@ -1171,6 +1187,16 @@ void Solver::Impl::apply_constraints(double dt_avg, double dt_new, double t_new)
       }
     }
   }
+  // Geometric rigid walls: the same stop on their shapes, booked as the planar walls' kicks.
+  if (loads.has_walls()) {
+    wall_kicks.clear();
+    loads.stop_at_walls(x.data(), v.data(), m.data(), fixed.data(), dt_new, wall_kicks);
+    for (const auto& k : wall_kicks) {
+      const double v_old = fixed[k.dof] ? 0.0 : k.v_free - dt_avg * a[k.dof];
+      en.rigidwall -= 0.5 * k.impulse * v_old;
+      kicks.push_back({k.dof, k.impulse, true});
+    }
+  }
   // Second halves of last cycle's kicks, with this cycle's constrained velocities.
   for (const auto& kk : kicks_prev) {
     const double w = 0.5 * kk.impulse * v[kk.dof];
@@ -1548,12 +1574,14 @@ Status Solver::Impl::contact_forces(std::string& why) {
 // *LOAD_BODY_X/Y/Z: LS-DYNA's base-acceleration convention, f = -m a(t) along the axis, so
 // SF = 9.81 on *LOAD_BODY_Z is gravity pulling towards -z.
 void Solver::Impl::body_forces() {
-  if (body_loads.empty()) return;
+  if (body_loads.empty() && !loads.has_forces()) return;
   std::fill(f_ext.begin(), f_ext.end(), 0.0);
   for (const auto& bl : body_loads) {
     const double acc = bl.sf * bl.curve->eval(t);
     for (int64_t i = 0; i < nn; ++i) f_ext[3 * i + bl.dir - 1] -= m[i] * acc;
   }
+  // Nodal forces and pressures at t^n on x^n (pressures follow the current segments).
+  loads.add_forces(t, x.data(), f_ext.data());
 }
 
 Energies Solver::Impl::current_energies() const {
@@ -1581,6 +1609,15 @@ Energies Solver::Impl::current_energies() const {
   }
   e.kinetic = ke;
   e.eroded_kinetic = ke_orphan;
+  // The external work booked at cycle n is f^n over (x^{n+1} - x^{n-1})/2; the kinetic energy
+  // reported is KE^n = 1/2 v^{n-1/2}.M.v^{n+1/2}, which f^n has moved only to x^n: the half
+  // step f^n.(x^{n+1} - x^n)/2 still ahead is not work done yet (left in, the balance of a body
+  // accelerated from rest is off by about 1/cycles).
+  if (!body_loads.empty() || loads.has_forces()) {
+    double ahead = 0.0;
+    for (int64_t j = 0; j < 3 * nn; ++j) ahead += 0.5 * f_ext[j] * v[j] * dt_next;
+    e.external_work -= ahead;
+  }
   return e;
 }
 
@@ -2093,7 +2130,7 @@ RunResult Solver::run() {
     const bool state_due = finish || I.t >= next_d3 * (1 - 1e-12);
     // 3. velocities v^{n+1/2}, constraints
     const double dt_avg = 0.5 * (I.dt_prev + dt_new);
-    const bool body = !I.body_loads.empty();
+    const bool body = !I.body_loads.empty() || I.loads.has_forces();
     if (body) I.v_body = I.v;
     I.update_velocities(dt_avg, hist_due);
     I.apply_constraints(dt_avg, dt_new, I.t + dt_new);

@@ -1,0 +1,70 @@
+#pragma once
+// The solver's side of Model::loads: nodal forces and follower pressures added to the external
+// force at t^n (their work is booked with the body loads' in glstat external_work), lumped
+// masses added to the nodal mass before the first cycle, and the geometric stonewalls
+// (*RIGIDWALL_GEOMETRIC_...) applied as velocity constraints beside the planar ones.
+#include <cstdint>
+#include <map>
+#include <unordered_map>
+#include <vector>
+
+#include "model/input_error.h"
+#include "model/model.h"
+
+namespace weft {
+
+class AppliedLoads {
+ public:
+  // Resolves ids to node indices; problems (validate_loads() reports the deck's) go to d.
+  void setup(const Model& m, const std::unordered_map<int64_t, int32_t>& node_of,
+             const std::map<int64_t, const Curve*>& curves, const std::vector<double>& x0,
+             Diagnostics& d);
+  bool has_forces() const { return !point_.empty() || !faces_.empty(); }
+  bool has_walls() const { return !walls_.empty(); }
+  // *ELEMENT_MASS: adds the lumped masses to m [n].
+  void add_mass(std::vector<double>& m) const;
+  double lumped_mass() const { return lumped_total_; }
+  // Adds the forces at time t and positions x [3n] to f [3n].
+  void add_forces(double t, const double* x, double* f) const;
+
+  struct WallKick {
+    int64_t dof;
+    double impulse;  // m (v_constrained - v_free)
+    double v_free;   // the velocity component before the wall
+  };
+  // Stonewall on each geometric wall: a slave node whose next position would be inside the
+  // wall's shape leaves its velocity on the tangent plane of the nearest surface point
+  // (Coulomb friction FRIC as *RIGIDWALL_PLANAR). Velocities v [3n] are changed in place;
+  // the changes are appended to `out` for the solver's energy accounts.
+  void stop_at_walls(const double* x, double* v, const double* m, const uint8_t* fixed,
+                     double dt, std::vector<WallKick>& out) const;
+
+ private:
+  struct PointLoad {
+    std::vector<int32_t> nodes;
+    double dir[3];
+    const Curve* curve;
+    double sf;
+  };
+  struct Face {
+    int32_t n[4];  // n[3] == n[2]: triangle
+    const Curve* curve;
+    double sf, birth, death;
+  };
+  struct Wall {
+    GeometricWall::Shape shape;
+    std::vector<int32_t> nodes;
+    double o[3], n[3], l[3], mv[3];  // tail, normal/axis, edge directions (flat, prism)
+    double lenl, lenm, lenp, radius, length, fric;
+  };
+  // Signed distance of p outside the wall's shape and the outward normal there; false when
+  // the node is outside the region the wall acts on (beyond a finite flat wall's edges).
+  static bool gap_of(const Wall& w, const double* p, double& gap, double nrm[3]);
+  std::vector<PointLoad> point_;
+  std::vector<Face> faces_;
+  std::vector<Wall> walls_;
+  std::vector<std::pair<int32_t, double>> masses_;
+  double lumped_total_ = 0.0;
+};
+
+}  // namespace weft
