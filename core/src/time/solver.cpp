@@ -1720,6 +1720,9 @@ ModelSummary Solver::summary() const {
     s.element_notes.push_back("part " + std::to_string(g.part_id) + ": " +
                               g.element->describe());
   }
+  if (impl_->loads.lumped_mass() > 0.0)
+    s.element_notes.push_back("*ELEMENT_MASS: " + fmt_g(impl_->loads.lumped_mass()) +
+                              " lumped on nodes (in the model's mass, not in the part masses)");
   s.initial_dt = impl_->tssfac * dmin;
   if (impl_->model.timestep.dtinit > 0) s.initial_dt = std::min(s.initial_dt, impl_->model.timestep.dtinit);
   if (s.initial_dt > 0 && impl_->endtim > 0) s.estimated_cycles = impl_->endtim / s.initial_dt;
