@@ -416,13 +416,13 @@ class Reader : public KeywordContext {
   }
 
   // ---- helpers for handlers ----
-  SourceLoc loc(const KeywordBlock& b, int line) const { return SourceLoc{b.file, line, kw_}; }
-  FieldCard card(const KeywordBlock& b, const DeckLine& l, std::span<const FieldDef> layout) const {
+  SourceLoc loc(const KeywordBlock& b, int line) const override { return SourceLoc{b.file, line, kw_}; }
+  FieldCard card(const KeywordBlock& b, const DeckLine& l, std::span<const FieldDef> layout) const override {
     return FieldCard(l, layout, b.format, &params_, b.scope);
   }
   // Reports a card's conversion errors under its entity, and enforces what the layout says
   // of each field (refused: an error unless at its default; output only: a warning if set).
-  void report(const KeywordBlock& b, FieldCard& c, const std::string& entity) {
+  void report(const KeywordBlock& b, FieldCard& c, const std::string& entity) override {
     if (!c.policy_done) {
       c.policy_done = true;
       for (size_t i = 0; i < c.size(); ++i) {
@@ -461,7 +461,7 @@ class Reader : public KeywordContext {
   // --allow-unsupported a warning that the run goes on without it.
   // A dynain with history on every element would give one message per element: the first
   // kUnsupportedCap of each keyword and field are said, the rest counted (finish()).
-  void unsupported(const KeywordBlock& b, int line, const std::string& entity, const std::string& text) {
+  void unsupported(const KeywordBlock& b, int line, const std::string& entity, const std::string& text) override {
     const std::string kind = kw_ + " " + text.substr(0, text.find(" = "));
     if (++unsupported_count_[kind] > kUnsupportedCap) return;
     if (opt_.allow_unsupported)
@@ -471,10 +471,10 @@ class Reader : public KeywordContext {
   }
   static constexpr int kUnsupportedCap = 20;
   std::map<std::string, int> unsupported_count_;
-  void error(const KeywordBlock& b, int line, const std::string& entity, const std::string& text) {
+  void error(const KeywordBlock& b, int line, const std::string& entity, const std::string& text) override {
     d_.error(loc(b, line), entity, text);
   }
-  void warning(const KeywordBlock& b, int line, const std::string& entity, const std::string& text) {
+  void warning(const KeywordBlock& b, int line, const std::string& entity, const std::string& text) override {
     d_.warning(loc(b, line), entity, text);
   }
   // What was written in a field, for messages: "blank" only when it was blank.

@@ -30,6 +30,7 @@ add_executable(weft-fuzz-reader
   ${CMAKE_CURRENT_SOURCE_DIR}/../evaluate.cpp
   ${CORE}/io/card_reader.cpp
   ${CORE}/io/keyword_reader.cpp
+  ${CORE}/io/keywords_loads.cpp
   ${CORE}/model/validate.cpp
   ${CORE}/model/curve.cpp
   ${CORE}/material/add_erosion.cpp
