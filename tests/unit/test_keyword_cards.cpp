@@ -179,12 +179,14 @@ TEST(KeywordCards, CurveScalesAndEvaluates) {
 TEST(KeywordCards, InitialConditions) {
   const Model& m = deck();
   ASSERT_EQ(m.initial_velocities.size(), 2u);
-  const auto& g = m.initial_velocities[0];
+  // LS-DYNA's precedence: *INITIAL_VELOCITY_GENERATION is applied last, whatever the deck order.
+  const auto& g = m.initial_velocities[1];
+  EXPECT_EQ(g.loc.keyword, "*INITIAL_VELOCITY_GENERATION");
   EXPECT_EQ(g.target, weft::InitialVelocity::Target::part);
   EXPECT_EQ(g.id, 2);
   EXPECT_DOUBLE_EQ(g.v[2], -300.0);
   EXPECT_DOUBLE_EQ(g.axis[2], 1.0);
-  const auto& v = m.initial_velocities[1];
+  const auto& v = m.initial_velocities[0];
   EXPECT_EQ(v.target, weft::InitialVelocity::Target::node_set);
   EXPECT_DOUBLE_EQ(v.v[1], 2.0);
 
