@@ -31,6 +31,7 @@ add_executable(weft-fuzz-reader
   ${CORE}/io/card_reader.cpp
   ${CORE}/io/keyword_reader.cpp
   ${CORE}/io/keywords_rigid.cpp
+  ${CORE}/io/keywords_loads.cpp
   ${CORE}/model/validate.cpp
   ${CORE}/model/curve.cpp
   ${CORE}/material/add_erosion.cpp
