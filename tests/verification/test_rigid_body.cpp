@@ -380,6 +380,21 @@ TEST(RigidBody, spc_on_rigid_node_is_refused) {
   EXPECT_THROW(weft::Solver(model, plugins(), quiet_run()), weft::InputError);
 }
 
+// A geometric stonewall over all nodes (NSID 0) would kick the rigid nodes' velocities, which the
+// body's step then overwrites: the wall would be silently ignored, so it is refused.
+TEST(RigidBody, geometric_wall_on_rigid_nodes_is_refused) {
+  DeckBuilder d = rigid_block(0.01, 1e-4);
+  d.line("*RIGIDWALL_GEOMETRIC_FLAT").line("0,0,0").line("0,0,-0.2,0,0,1,0").line("1,0,0,1,1");
+  weft::Model model = read(d);
+  try {
+    weft::Solver s(model, plugins(), quiet_run());
+    FAIL() << "a geometric wall on rigid nodes was accepted";
+  } catch (const weft::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("*RIGIDWALL_GEOMETRIC"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("rigid body"), std::string::npos) << e.what();
+  }
+}
+
 // Keyword errors: each names the file, the line of the field, the keyword and the field.
 struct BadCard {
   std::string card2, card3, extra, field, needle;

@@ -38,6 +38,15 @@ class AppliedLoads {
   // the changes are appended to `out` for the solver's energy accounts.
   void stop_at_walls(const double* x, double* v, const double* m, const uint8_t* fixed,
                      double dt, std::vector<WallKick>& out) const;
+  // The first slave node of a geometric wall for which pred holds, or -1 (the solver refuses
+  // walls on rigid-body nodes: the body's step would overwrite the wall's velocity kick).
+  template <class Pred>
+  int32_t find_wall_node(Pred pred) const {
+    for (const auto& w : walls_)
+      for (int32_t i : w.nodes)
+        if (pred(i)) return i;
+    return -1;
+  }
 
  private:
   struct PointLoad {

@@ -871,6 +871,9 @@ void Solver::Impl::check_rigid_use(Diagnostics& d) {
                 "nodes is not implemented (give the wall NSID/NSIDEX without them)");
         break;
       }
+  if (const int32_t i = loads.find_wall_node([&](int32_t j) { return rigid_node(j); }); i >= 0)
+    d.error("*RIGIDWALL_GEOMETRIC: " + body(i) + ": a stonewall acting on rigid-body nodes is not "
+            "implemented (give the wall NSID/NSIDEX without them)");
   for (const auto& t : tied) {
     bool hit = rigid_node(t.slave);
     for (int c = 0; c < t.n_masters; ++c) hit = hit || rigid_node(t.master[c]);
