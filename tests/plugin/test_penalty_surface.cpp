@@ -780,4 +780,105 @@ TEST(penalty_surface, eroded_segments_and_nodes_are_skipped) {
   EXPECT_EQ(run(), 1);  // flags are read every cycle, not only at bind()
 }
 
+// A shell folded by a little more than 90 degrees (the stacked layers under the edges of a
+// slug), and a node inside the fold, touching both faces' envelopes, sliding across the crease.
+// Where the nearer face changes, the node must be pushed away from the new face on the side it
+// is on: the penetration is continuous there (the largest of the two, a V along the path). weft
+// kept the side of the old contact by the sign of n_new . n_old, which is -cos(fold) = +0.01
+// here: the new face pushed the node from its far side with a penetration of t_c + |sd| (0.38
+// in place of 0.02), out through the fold, with energy from nothing (0.33 J a node in the
+// 12-layer bench, which its energy check stopped at cycle 378).
+TEST(penalty_surface, node_sliding_across_the_inside_of_a_sharp_fold_keeps_its_side) {
+  Nodes nd;
+  Surface a, b;
+  const double t = 0.2, kseg = 1e4, k = 0.1 * kseg;  // t_c = t (node and shell t / 2 each)
+  const double theta = 45.3 * M_PI / 180.0, sn = std::sin(theta), cs = std::cos(theta);
+  // Ridge along y at x = z = 0; face A falls to x = -1, face B to x = +1 (normals (-+sin, 0,
+  // cos), both outward-up).
+  const int32_t a0 = nd.add(-1, 0, -std::tan(theta)), r0 = nd.add(0, 0, 0), r1 = nd.add(0, 1, 0),
+                a1 = nd.add(-1, 1, -std::tan(theta)), b0 = nd.add(1, 0, -std::tan(theta)),
+                b1 = nd.add(1, 1, -std::tan(theta));
+  for (int32_t i = 0; i < nd.n(); ++i) {
+    nd.fixed[i] = 1;
+    b.add_node(i, t);
+  }
+  b.add_seg(a0, r0, r1, a1, t, kseg);
+  b.add_seg(r0, b0, b1, r1, t, kseg);
+  // The node below the ridge, 0.9 t_c from both faces at x = 0, moved at a constant speed from
+  // x = -0.05 to x = +0.1: penetration g(x) = t - (0.9 t - sin(theta) |x|).
+  const double z0 = -0.9 * t / cs, speed = 1.0, dt = 1e-3;
+  const int32_t s = nd.add(-0.05, 0.5, z0);
+  nd.fixed[s] = 1;
+  nd.V(s, 0) = speed;
+  a.add_node(s, t);
+  auto c = make({});
+  c->bind(a.view(), b.view());
+  auto potential = [&](double x) {
+    const double g = t - (0.9 * t - sn * std::abs(x));
+    return 0.5 * k * g * g;
+  };
+  const double u0 = potential(nd.X(s, 0));
+  double sliding = 0.0, worst_force = 0.0, worst_up = -1.0;
+  for (int64_t n = 0; n < 150; ++n) {
+    const auto st = cycle(*c, nd, dt, n);
+    ASSERT_EQ(st.active_pairs, 1) << "cycle " << n;
+    sliding += st.sliding_energy;
+    // The force on the node against k g(x) at the node's position of this cycle (x^n).
+    const double x = nd.X(s, 0), fx = nd.F(s, 0), fz = nd.F(s, 2);
+    const double g = t - (0.9 * t - sn * std::abs(x));
+    worst_force = std::max(worst_force, std::hypot(fx, fz) / (k * g));
+    worst_up = std::max(worst_up, fz);  // the faces push the node down, out of the fold's inside
+    nd.X(s, 0) += dt * speed;
+  }
+  EXPECT_LT(worst_force, 1.0 + 1e-9) << "a force larger than the penetration's k g";
+  EXPECT_LT(worst_up, 0.0) << "the node was pushed up through the fold";
+  // Frictionless and elastic: the booked work is the potential's change (trapezoid error of
+  // the kink at x = 0 and of the step: well under 1 %).
+  const double du = potential(nd.X(s, 0) - dt * speed) - u0;
+  EXPECT_NEAR(sliding, du, 0.01 * std::abs(du) + 1e-12);
+  (void)cs;
+}
+
+// The interface books, every cycle, the work of the forces it applied: -(F^{n-1} + F^n)/2 .
+// v^{n-1/2} dt summed over the nodes that took them. A node squeezed between two layers that
+// close in on it changes from one layer's segment to the other's; last cycle's force was applied
+// on the first layer's nodes and does its work there. weft booked it with the velocity of the
+// new contact point, off by f_prev . (v_old point - v_new point) dt / 2 at each change (the
+// 12-layer bench: +0.45 J of energy error by cycle 200 that was bookkeeping only).
+TEST(penalty_surface, booked_energy_is_the_work_of_the_applied_forces_when_the_segment_changes) {
+  Nodes nd;
+  Surface a, b;
+  const double t = 0.2, kseg = 1e4, m = 1.0;  // t_c = t
+  const int32_t lower = add_sheet(nd, b, 3, 3, 1.0, 0.0, 0.0, 0.0, t, kseg);
+  const int32_t upper = add_sheet(nd, b, 3, 3, 1.0, 0.0, 0.0, 0.38, t, kseg);
+  for (int32_t i = lower; i < nd.n(); ++i) nd.fixed[i] = 1;
+  for (int32_t i = upper; i < nd.n(); ++i) nd.V(i, 2) = -0.4;  // the upper layer closes in
+  const int32_t s = nd.add(1.3, 1.6, 0.17, m);
+  nd.V(s, 0) = 0.3;
+  a.add_node(s, t);
+  auto c = make({});
+  c->bind(a.view(), b.view());
+  const double dt = 0.02 * std::sqrt(m / (0.1 * kseg));
+  std::vector<double> f_prev(nd.f.size(), 0.0);
+  double worst = 0.0, scale = 0.0;
+  int changes = 0;
+  double last_fz = 0.0;
+  for (int64_t n = 0; n < 600; ++n) {
+    const std::vector<double> v = nd.v;  // v^{n-1/2}, what the contact sees
+    const auto st = cycle(*c, nd, dt, n);
+    double work = 0.0;
+    for (size_t q = 0; q < v.size(); ++q) work += 0.5 * (n == 0 ? 0.0 : dt) * (f_prev[q] + nd.f[q]) * v[q];
+    worst = std::max(worst, std::abs(st.sliding_energy + work));
+    scale = std::max(scale, std::abs(work));
+    const double fz = nd.F(s, 2);
+    if (fz * last_fz < 0.0) ++changes;  // pushed by the other layer now
+    last_fz = fz;
+    f_prev = nd.f;
+    for (int32_t i = upper; i < s; ++i) nd.X(i, 2) += dt * nd.V(i, 2);
+    if (nd.X(upper, 2) < 0.32) break;
+  }
+  ASSERT_GT(changes, 0) << "the node never changed layer";
+  EXPECT_LT(worst, 1e-9 * scale) << "booked sliding energy differs from the applied forces' work";
+}
+
 }  // namespace

@@ -320,6 +320,7 @@ class PenaltySurface final : public weft::Contact {
           s.f_prev = o.f_prev;
           s.f_tangent = o.f_tangent;
           s.k_episode = o.k_episode;
+          s.gap = o.gap;
           // The old segment index means nothing in the new surface: no energy booking with it.
           s.segment = -1;
         }
@@ -499,6 +500,7 @@ class PenaltySurface final : public weft::Contact {
           }
         }
         V3 f_new{};
+        double g_contact = 0.0;  // the penetration, where in contact
         double nshape[4] = {0, 0, 0, 0};
         const int32_t* seg = nullptr;
         bool contact = false;
@@ -541,13 +543,28 @@ class PenaltySurface final : public weft::Contact {
               const bool same_surface =
                   sl.in_contact &&
                   (sl.segment < 0 || shares_node(m.segments + 4 * sl.segment, seg));
-              if (same_surface) {
+              // The node's signed distance one step ago (it may have crossed the mid surface
+              // within the step).
+              const double sd_prev = sd - dt * dot(vrel, pr.normal);
+              const double sd_from = sd_prev != 0.0 ? sd_prev : sd;
+              if (same_surface && best == sl.segment && sl.inside) {
+                // Same segment, inside both cycles: its normal turned little in one step.
                 side = dot(pr.normal, sl.contact_normal) >= 0.0 ? 1.0 : -1.0;
+              } else if (same_surface) {
+                // A neighbouring segment of the same shell (or the same one, reached from an
+                // edge contact): the side whose penetration continues last cycle's, g_prev.
+                // On the node's own side of the mid surface (g_prev < t_c) that is the side
+                // the node is on; beyond it (pushed past the mid surface, g_prev > t_c) the
+                // other one. The sign of n_new . n_old, which this replaces, decides nothing
+                // where the shell is folded: under the slug's edges the stacked layers fold by
+                // 90 degrees, a node barely touching the inside of the fold took the far side
+                // of the next segment (n_new . n_old = +0.01) and was pushed through the layer
+                // with a penetration of t_c + |sd| (0.5 mm, k g^2/2 = 0.33 J from nothing; dozens of
+                // such jumps: the 12-layer bench stopped by its energy check at cycle 378).
+                side = (sd_from >= 0.0) == (sl.gap <= tc) ? 1.0 : -1.0;
               } else {
-                // First found: the side the node came from (it may have crossed the mid
-                // surface within the last step).
-                const double sd_prev = sd - dt * dot(vrel, pr.normal);
-                side = (sd_prev != 0.0 ? sd_prev : sd) >= 0.0 ? 1.0 : -1.0;
+                // First found: the side the node came from.
+                side = sd_from >= 0.0 ? 1.0 : -1.0;
               }
             }
             n = side * pr.normal;
@@ -624,6 +641,7 @@ class PenaltySurface final : public weft::Contact {
               sl.f_tangent = V3{};
             }
             if (k > 0.0 && m_eff > 0.0) stable = std::min(stable, std::sqrt(m_eff / k));
+            g_contact = g;
             sl.contact_normal = n;
             ++active;
           }
@@ -631,14 +649,23 @@ class PenaltySurface final : public weft::Contact {
         // ---- energy of the interface over the last step (trapezoid), also on release
         const bool was_loaded = dot(sl.f_prev, sl.f_prev) > 0.0;
         if ((contact || was_loaded) && v && dt > 0.0) {
-          const int32_t* eseg = contact ? seg : (sl.segment >= 0 ? m.segments + 4 * sl.segment
-                                                                  : nullptr);
-          const double* esh = contact ? nshape : sl.shape;
-          V3 vrel = vs;
-          if (eseg)
+          // Each force does work at the point it was applied: last cycle's force at last
+          // cycle's contact point (sl.segment, sl.shape, still the stored one here), this
+          // cycle's at this cycle's. Booking both at the new point, as weft did, is wrong by
+          // f_prev . (sum N_old v_old - sum N_new v_new) dt / 2 whenever the node changes
+          // segment, and a node squeezed between two stacked layers changes to a segment of
+          // the other layer, which moves differently.
+          auto relative_velocity = [&](const int32_t* eseg, const double* esh) {
+            V3 vr = vs;
             for (int c = 0; c < 4; ++c)
-              if (c < 3 || eseg[3] != eseg[2]) vrel = vrel - esh[c] * load(v, eseg[c]);
-          energy -= 0.5 * dt * dot(sl.f_prev + f_new, vrel);
+              if (c < 3 || eseg[3] != eseg[2]) vr = vr - esh[c] * load(v, eseg[c]);
+            return vr;
+          };
+          const V3 vrel_new = contact ? relative_velocity(seg, nshape) : vs;
+          // After a re-bind the old segment is unknown (sl.segment < 0): the new point stands in.
+          const V3 vrel_old =
+              sl.segment >= 0 ? relative_velocity(m.segments + 4 * sl.segment, sl.shape) : vrel_new;
+          energy -= 0.5 * dt * (dot(sl.f_prev, vrel_old) + dot(f_new, vrel_new));
         }
         if (contact) {
           double* f = s.force;
@@ -653,6 +680,8 @@ class PenaltySurface final : public weft::Contact {
             }
           }
           sl.segment = best;
+          sl.gap = g_contact;
+          sl.inside = pr.inside;
           for (int c = 0; c < 4; ++c) sl.shape[c] = nshape[c];
         } else {
           sl.f_tangent = V3{};
@@ -693,6 +722,8 @@ class PenaltySurface final : public weft::Contact {
     int32_t segment = -1;          // contact point of the last contact: segment and N_i
     double shape[4] = {0, 0, 0, 0};
     double k_episode = 0.0;        // SOFT=1: penalty stiffness of the current contact episode
+    double gap = 0.0;              // penetration of the last contact (side choice)
+    bool inside = false;           // the last contact's projection was inside its segment
   };
   static bool shares_node(const int32_t* a, const int32_t* b) {
     for (int i = 0; i < 4; ++i)
