@@ -89,42 +89,76 @@ inline void bilinear_shape(double xi, double eta, double (&n)[4]) {
   n[3] = 0.25 * (1 - xi) * (1 + eta);
 }
 
-/// Bilinear quad: Gauss-Newton on (xi, eta) for min |x(xi, eta) - p|^2 (exact in one step for a
-/// parallelogram, quadratic for a flat quad since the residual is then normal to the surface);
-/// a result outside [-1, 1]^2 is replaced by the nearest point of the four straight edges.
+/// Bilinear quad: Newton on (xi, eta) for min |x(xi, eta) - p|^2; a result outside [-1, 1]^2
+/// is replaced by the nearest point of the four straight edges.
+///
+/// The Hessian of 1/2 |x - p|^2 is [[x,xi.x,xi, x,xi.x,eta - r.x,xieta], [.., x,eta.x,eta]]
+/// (r = p - x; x,xixi = x,etaeta = 0 on a bilinear quad, x,xieta = (x1 - x2 + x3 - x4) / 4 the
+/// twist). Gauss-Newton, which weft used, leaves out r.x,xieta: exact for a parallelogram,
+/// quadratic on a flat quad (r is normal to it), but on a twisted quad it converges only
+/// linearly at a rate |r| |x,xieta| / |x,xi|^2, and not at all where that reaches 1, that is
+/// for a point a contact thickness off a segment twisted by a fraction of it. The 12 iterations
+/// ran out, the projection counted as outside and the node was resolved on an edge, though it
+/// lay over the segment (random points within 0.8 of a 2 x 2 quad whose corners are 0.3 off its
+/// plane: 30 % wrong, distances up to 0.59 too long; stacked layers folding under a slug have
+/// such segments). With the Hessian's twist term Newton is quadratic there too (0 wrong at 0.3,
+/// 8 in 20000 at a twist of 1.0, the corners a whole half-width off the plane, each within
+/// 0.005); where that Hessian is not positive definite (a point beyond the centre of curvature)
+/// the Gauss-Newton matrix stands in. A step that raises |r|^2 (an overshoot on a strongly
+/// twisted quad) is halved, checked at the next iterate's evaluation, so a step costs no extra
+/// evaluation.
 // A node just beyond the segment's boundary edge counts as over the segment: two bodies
 // pressed together bulge by slightly different amounts, and an edge node that slid 1e-4 of
 // an element off the other body's face would otherwise lose its support (a solid face takes
 // edge contact only from outside). 1 % of the natural coordinate.
 constexpr double kInsideTol = 1e-2;
 inline void project_quad(V3 p, const V3 (&x)[4], Projection& out) {
-  double xi = 0.0, eta = 0.0;
+  const V3 twist = 0.25 * ((x[0] - x[1]) + (x[2] - x[3]));  // x,xieta
+  double xi = 0.0, eta = 0.0, dx = 0.0, de = 0.0, f_last = INFINITY;
+  int halvings = 0;
   bool converged = false;
-  for (int it = 0; it < 12; ++it) {
+  for (int it = 0; it < 20; ++it) {
     double n[4];
     bilinear_shape(xi, eta, n);
     const V3 c = n[0] * x[0] + n[1] * x[1] + n[2] * x[2] + n[3] * x[3];
-    const V3 dxi = 0.25 * ((1 - eta) * (x[1] - x[0]) + (1 + eta) * (x[2] - x[3]));
-    const V3 deta = 0.25 * ((1 - xi) * (x[3] - x[0]) + (1 + xi) * (x[2] - x[1]));
     const V3 r = p - c;
-    const double a11 = dot(dxi, dxi), a12 = dot(dxi, deta), a22 = dot(deta, deta);
-    const double det = a11 * a22 - a12 * a12;
-    if (!(det > 0.0)) break;
-    const double b1 = dot(r, dxi), b2 = dot(r, deta);
-    const double dx = (a22 * b1 - a12 * b2) / det, de = (a11 * b2 - a12 * b1) / det;
-    xi += dx;
-    eta += de;
+    const double f = dot(r, r);
+    if (f > f_last * (1.0 + 1e-12) && halvings < 6) {
+      // The last step overshot: go back half of it.
+      dx *= 0.5;
+      de *= 0.5;
+      xi -= dx;
+      eta -= de;
+      ++halvings;
+      continue;
+    }
+    f_last = f;
+    halvings = 0;
+    // (The exits below judge accepted iterates only: an overshoot is no evidence.)
     // Far outside the segment the iterate is of no use: the edges decide.
     if (std::abs(xi) > 4.0 || std::abs(eta) > 4.0) break;
     // Clearly outside: from the third iterate on, beyond the edge tolerance by more than four
-    // times the last step. Gauss-Newton steps shrink from there (quadratically on flat
-    // segments, geometrically on warped ones), so the projection would end outside and the
-    // edges decide whatever the remaining iterations do. Halves the iterations on stacked
-    // layers (a third of the projections are of candidates the node is not over, which ran
-    // all 12 iterations); the slug-on-layers bench gives a byte-identical glstat with it.
+    // times the last step. Newton steps shrink from there, so the projection would end outside
+    // and the edges decide whatever the remaining iterations do. Halves the iterations on
+    // stacked layers (a third of the projections are of candidates the node is not over).
     if (it >= 2 && (std::abs(xi) - 4.0 * std::abs(dx) > 1.0 + kInsideTol ||
                     std::abs(eta) - 4.0 * std::abs(de) > 1.0 + kInsideTol))
       break;
+    const V3 dxi = 0.25 * ((1 - eta) * (x[1] - x[0]) + (1 + eta) * (x[2] - x[3]));
+    const V3 deta = 0.25 * ((1 - xi) * (x[3] - x[0]) + (1 + xi) * (x[2] - x[1]));
+    const double a11 = dot(dxi, dxi), a12 = dot(dxi, deta), a22 = dot(deta, deta);
+    double h12 = a12 - dot(r, twist);
+    double det = a11 * a22 - h12 * h12;
+    if (!(det > 1e-2 * a11 * a22)) {
+      h12 = a12;
+      det = a11 * a22 - a12 * a12;
+    }
+    if (!(det > 0.0)) break;
+    const double b1 = dot(r, dxi), b2 = dot(r, deta);
+    dx = (a22 * b1 - h12 * b2) / det;
+    de = (a11 * b2 - h12 * b1) / det;
+    xi += dx;
+    eta += de;
     // Natural coordinates are relative, but the residual p - c carries the round-off of the
     // coordinates themselves (|x| eps): far from the origin a step below 1e-13 is never
     // reached, so 1e-10 (Newton is quadratic here; a further step changes nothing).
