@@ -101,9 +101,10 @@ inline void bilinear_shape(double xi, double eta, double (&n)[4]) {
 /// ran out, the projection counted as outside and the node was resolved on an edge, though it
 /// lay over the segment (random points within 0.8 of a 2 x 2 quad whose corners are 0.3 off its
 /// plane: 30 % wrong, distances up to 0.59 too long; stacked layers folding under a slug have
-/// such segments). With the Hessian's twist term Newton is quadratic there too (0 wrong at 0.3,
-/// 8 in 20000 at a twist of 1.0, the corners a whole half-width off the plane, each within
-/// 0.005); where that Hessian is not positive definite (a point beyond the centre of curvature)
+/// such segments). With the Hessian's twist term Newton is quadratic there too (0 wrong in
+/// 20000 at twists 0.3 and 0.6; 1 % still at a twist of 1.0, the corners a whole half width
+/// off the plane, where the early "clearly outside" exit below misjudges paths that leave
+/// the segment and come back); where that Hessian is not positive definite (a point beyond the centre of curvature)
 /// the Gauss-Newton matrix stands in. A step that raises |r|^2 (an overshoot on a strongly
 /// twisted quad) is halved, checked at the next iterate's evaluation, so a step costs no extra
 /// evaluation.
@@ -134,16 +135,6 @@ inline void project_quad(V3 p, const V3 (&x)[4], Projection& out) {
     }
     f_last = f;
     halvings = 0;
-    // (The exits below judge accepted iterates only: an overshoot is no evidence.)
-    // Far outside the segment the iterate is of no use: the edges decide.
-    if (std::abs(xi) > 4.0 || std::abs(eta) > 4.0) break;
-    // Clearly outside: from the third iterate on, beyond the edge tolerance by more than four
-    // times the last step. Newton steps shrink from there, so the projection would end outside
-    // and the edges decide whatever the remaining iterations do. Halves the iterations on
-    // stacked layers (a third of the projections are of candidates the node is not over).
-    if (it >= 2 && (std::abs(xi) - 4.0 * std::abs(dx) > 1.0 + kInsideTol ||
-                    std::abs(eta) - 4.0 * std::abs(de) > 1.0 + kInsideTol))
-      break;
     const V3 dxi = 0.25 * ((1 - eta) * (x[1] - x[0]) + (1 + eta) * (x[2] - x[3]));
     const V3 deta = 0.25 * ((1 - xi) * (x[3] - x[0]) + (1 + xi) * (x[2] - x[1]));
     const double a11 = dot(dxi, dxi), a12 = dot(dxi, deta), a22 = dot(deta, deta);
@@ -159,6 +150,15 @@ inline void project_quad(V3 p, const V3 (&x)[4], Projection& out) {
     de = (a11 * b2 - h12 * b1) / det;
     xi += dx;
     eta += de;
+    // Far outside the segment the iterate is of no use: the edges decide.
+    if (std::abs(xi) > 4.0 || std::abs(eta) > 4.0) break;
+    // Clearly outside: from the third iterate on, beyond the edge tolerance by more than four
+    // times the last step. Newton steps shrink from there, so the projection would end outside
+    // and the edges decide whatever the remaining iterations do. Halves the iterations on
+    // stacked layers (a third of the projections are of candidates the node is not over).
+    if (it >= 2 && (std::abs(xi) - 4.0 * std::abs(dx) > 1.0 + kInsideTol ||
+                    std::abs(eta) - 4.0 * std::abs(de) > 1.0 + kInsideTol))
+      break;
     // Natural coordinates are relative, but the residual p - c carries the round-off of the
     // coordinates themselves (|x| eps): far from the origin a step below 1e-13 is never
     // reached, so 1e-10 (Newton is quadratic here; a further step changes nothing).
