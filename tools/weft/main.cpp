@@ -312,7 +312,13 @@ int main(int argc, char** argv) {
                   r.bytes_per_element, r.bytes_per_node, r.good_state_bytes_per_element,
                   ru.ru_maxrss / 1024.0);
     }
-    std::printf("results in %s/ (d3plot.xdmf, glstat.csv, matsum.csv, erosion.csv)\n", out.c_str());
+    {
+      // The optional histories too, so the line lists what is there.
+      std::string files = "d3plot.xdmf, glstat.csv, matsum.csv, erosion.csv";
+      for (const char* f : {"nodout.csv", "elout.csv", "rcforc.csv", "sleout.csv"})
+        if (std::filesystem::exists(out + "/" + f)) files += std::string(", ") + f;
+      std::printf("results in %s/ (%s)\n", out.c_str(), files.c_str());
+    }
     bool state_failed = false;
     if (!save_state.empty()) {
       // Whatever the run ended with: a completed or interrupted run holds a state it can go on

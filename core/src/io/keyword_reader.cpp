@@ -201,6 +201,30 @@ constexpr FieldDef kAsciiOut[] = {{"DT", R, 10},    {"BINARY", I, 10, NE, 0, "we
                                   {"IOOPT", I, 10, OUT, 0, "output-interval curve option"},
                                   {"OPTION1", R, 10, OUT, 0, "nodout high-frequency output"},
                                   {"OPTION2", R, 10, OUT, 0, "nodout high-frequency output"}};
+// *DATABASE_ELOUT: OPTION1-4 ask LS-DYNA for extra history variables and integration points;
+// weft writes the element's output stress, plastic strain and energy (elout.csv).
+constexpr FieldDef kElout[] = {{"DT", R, 10},    {"BINARY", I, 10, NE, 0, "weft writes CSV"},
+                               {"LCUR", I, 10, RF, 0, "no output-interval curve"},
+                               {"IOOPT", I, 10, OUT, 0, "output-interval curve option"},
+                               {"OPTION1", I, 10, OUT, 0, "extra solid history variables"},
+                               {"OPTION2", I, 10, OUT, 0, "shell integration points"},
+                               {"OPTION3", I, 10, OUT, 0, "thick-shell integration points"},
+                               {"OPTION4", I, 10, OUT, 0, "beam integration points"}};
+constexpr FieldDef kSleout[] = {{"DT", R, 10},    {"BINARY", I, 10, NE, 0, "weft writes CSV"},
+                                {"LCUR", I, 10, RF, 0, "no output-interval curve"},
+                                {"IOOPT", I, 10, OUT, 0, "output-interval curve option"}};
+// *PART_CONTACT card 3. FS..VC act in LS-DYNA only for a contact with FS = -1 or -2, which
+// the contact plugin refuses (FS >= 0), so they change nothing here; OPTT SFT SSF act in every
+// contact the part is in, and the penalty plugin takes no per-part thickness or stiffness.
+constexpr FieldDef kPartContact[] = {
+    {"FS", R, 10, NE, 0, "only for contacts with FS = -1/-2, which weft refuses"},
+    {"FD", R, 10, NE, 0, "only for contacts with FS = -1/-2, which weft refuses"},
+    {"DC", R, 10, NE, 0, "only for contacts with FS = -1/-2, which weft refuses"},
+    {"VC", R, 10, NE, 0, "only for contacts with FS = -1/-2, which weft refuses"},
+    {"OPTT", R, 10, RF, 0, "no per-part contact thickness"},
+    {"SFT", R, 10, RF, 1, "no per-part contact thickness scale"},
+    {"SSF", R, 10, RF, 1, "no per-part penalty scale"},
+    {"CPARM8", R, 10, RF, 0, "no per-part beam/shell-edge contact option"}};
 // *PARAMETER: PRMR1 VAL1 ... PRMR4 VAL4, all 10 wide (type letter R/I/C + name in PRMRn)
 constexpr FieldDef kParameter[] = {{"PRMR1", A, 10}, {"VAL1", A, 10}, {"PRMR2", A, 10},
                                    {"VAL2", A, 10},  {"PRMR3", A, 10}, {"VAL3", A, 10},
@@ -530,6 +554,7 @@ class Reader {
   std::vector<std::string> files_;
   Seen node_at_, part_at_, section_at_, material_at_, hourglass_at_, shell_at_, solid_at_,
       node_set_at_, part_set_at_, segment_set_at_, curve_at_, contact_at_;
+  Seen element_set_at_[2];  // *SET_SOLID, *SET_SHELL ids
   int64_t d3plot_npltc_ = 0;
 
  private:
@@ -1173,7 +1198,7 @@ void read_element_solid(Reader& r, const KeywordBlock& b, const Options&) {
   }
 }
 
-void read_part(Reader& r, const KeywordBlock& b, const Options&) {
+void read_part(Reader& r, const KeywordBlock& b, const Options& o) {
   Cursor cur(b);
   while (!cur.rest_blank()) {
     const DeckLine* h = cur.next();  // HEADING (A70); may be blank
@@ -1195,6 +1220,12 @@ void read_part(Reader& r, const KeywordBlock& b, const Options&) {
     p.loc = r.loc(b, l->number);
     const std::string ent = entity_of(p.id, p.title);
     r.report(b, c, ent);  // EOSID GRAV ADPOPT TMID: refused by the layout
+    if (has(o, "CONTACT")) {  // *PART_CONTACT: card 3 (FS FD DC VC OPTT SFT SSF CPARM8)
+      if (const DeckLine* lc = cur.next()) {
+        FieldCard cc = r.card(b, *lc, kPartContact);
+        r.report(b, cc, ent);
+      }
+    }
     if (!r.claim(r.part_at_, p.id, p.loc, ent, "part")) continue;
     r.m_.parts.push_back(std::move(p));
   }
@@ -1405,6 +1436,21 @@ void read_set_segment(Reader& r, const KeywordBlock& b, const Options& o) {
   if (!r.claim(r.segment_set_at_, s.id, s.loc, ent, "segment set")) return;
   r.m_.segment_sets.push_back(std::move(s));
 }
+
+// *SET_SOLID / *SET_SHELL: element ids, eight a line (_LIST is the same form).
+void read_set_element(Reader& r, const KeywordBlock& b, const Options& o, bool shell) {
+  Cursor cur(b);
+  ElementSet s;
+  s.shell = shell;
+  std::string ent;
+  s.id = read_set_head(r, b, cur, o, ent, s.loc);
+  if (!s.id) return;
+  read_set_ids(r, b, cur, ent, s.elements);
+  if (!r.claim(r.element_set_at_[shell ? 1 : 0], s.id, s.loc, ent, shell ? "shell set" : "solid set")) return;
+  r.m_.element_sets.push_back(std::move(s));
+}
+void read_set_solid(Reader& r, const KeywordBlock& b, const Options& o) { read_set_element(r, b, o, false); }
+void read_set_shell(Reader& r, const KeywordBlock& b, const Options& o) { read_set_element(r, b, o, true); }
 
 // The _ID option of boundary conditions and walls: ID[i10] HEADING[a70] before each card.
 // The heading is free text (commas included), so only the id is cut as a field.
@@ -1909,11 +1955,46 @@ void read_ascii_output(Reader& r, const KeywordBlock& b, double& dt) {
   }
 }
 
+// *DATABASE_HISTORY_..._ID: one ID HEADING line per entry (the heading names the entry in
+// LS-DYNA's own files; weft's CSVs are keyed by id, so it is read and not used).
+void read_history_id_lines(Reader& r, const KeywordBlock& b, Cursor& cur, std::vector<int64_t>& out) {
+  while (const DeckLine* l = cur.next_nonblank()) {
+    // The heading is free text (commas allowed): only the id is cut as a field, up to the
+    // first comma where that comma ends the id's columns.
+    const size_t w = static_cast<size_t>(field_width(kIdLine[0], b.format));
+    size_t comma = l->text.find(',');
+    if (comma != std::string_view::npos && comma > w) comma = std::string_view::npos;
+    const DeckLine id_line{comma == std::string_view::npos ? l->text.substr(0, std::min(l->text.size(), w))
+                                                           : l->text.substr(0, comma),
+                           l->number};
+    FieldCard c = r.card(b, id_line, std::span<const FieldDef>(kIdLine, 1));
+    const int64_t id = c.integer("ID", 0);
+    if (id > 0) out.push_back(id);
+    else r.error(b, l->number, "", "ID = " + Reader::written(c, "ID") + ": an id > 0 is required");
+    r.report(b, c, "");
+  }
+}
+
 void read_history_node(Reader& r, const KeywordBlock& b, const Options& o) {
   Cursor cur(b);
   if (r.m_.output.history_loc.line == 0) r.m_.output.history_loc = r.loc(b, b.line);
-  read_set_ids(r, b, cur, "", has(o, "SET") ? r.m_.output.history_node_sets : r.m_.output.history_nodes);
+  auto& out = has(o, "SET") ? r.m_.output.history_node_sets : r.m_.output.history_nodes;
+  if (has(o, "ID")) read_history_id_lines(r, b, cur, out);
+  else read_set_ids(r, b, cur, "", out);
 }
+
+// *DATABASE_HISTORY_SOLID / _SHELL (_SET, _ID): the elements of elout.csv.
+void read_history_element(Reader& r, const KeywordBlock& b, const Options& o, bool shell) {
+  Cursor cur(b);
+  auto& h = r.m_.output;
+  if (h.history_element_loc.line == 0) h.history_element_loc = r.loc(b, b.line);
+  auto& out = has(o, "SET") ? (shell ? h.history_shell_sets : h.history_solid_sets)
+                            : (shell ? h.history_shells : h.history_solids);
+  if (has(o, "ID")) read_history_id_lines(r, b, cur, out);
+  else read_set_ids(r, b, cur, "", out);
+}
+void read_history_solid(Reader& r, const KeywordBlock& b, const Options& o) { read_history_element(r, b, o, false); }
+void read_history_shell(Reader& r, const KeywordBlock& b, const Options& o) { read_history_element(r, b, o, true); }
 
 // ---------------------------------------------------------------------------------------------
 // contact, tie-break, body load
@@ -1960,6 +2041,11 @@ void read_contact(Reader& r, const KeywordBlock& b, const Options& o) {
   const bool offset = has(o, "OFFSET");
   if (offset) kw += "_OFFSET";
   r.kw_ = kw;
+  if (kw == "*CONTACT_SURFACE_TO_SURFACE" || kw == "*CONTACT_NODES_TO_SURFACE" ||
+      kw == "*CONTACT_SINGLE_SURFACE")
+    r.warning(b, b.line, "", "run as the automatic type (*CONTACT_AUTOMATIC_" + kw.substr(9) +
+                                 "): two-sided segments, shells at +-t/2; LS-DYNA's " + kw +
+                                 " is one-sided by segment orientation");
 
   ContactDef cd;
   cd.keyword = kw;
@@ -2285,6 +2371,19 @@ void read_glstat(Reader& r, const KeywordBlock& b, const Options&) { read_ascii_
 void read_matsum(Reader& r, const KeywordBlock& b, const Options&) { read_ascii_output(r, b, r.m_.output.matsum_dt); }
 void read_rcforc(Reader& r, const KeywordBlock& b, const Options&) { read_ascii_output(r, b, r.m_.output.rcforc_dt); }
 void read_nodout(Reader& r, const KeywordBlock& b, const Options&) { read_ascii_output(r, b, r.m_.output.nodout_dt); }
+void read_dt_card(Reader& r, const KeywordBlock& b, std::span<const FieldDef> layout, double& dt) {
+  Cursor cur(b);
+  if (const DeckLine* l = cur.next()) {
+    FieldCard c = r.card(b, *l, layout);
+    dt = c.real("DT", 0.0);
+    r.report(b, c, "");
+  }
+}
+void read_elout(Reader& r, const KeywordBlock& b, const Options&) { read_dt_card(r, b, kElout, r.m_.output.elout_dt); }
+void read_sleout(Reader& r, const KeywordBlock& b, const Options&) {
+  r.m_.output.sleout = true;
+  read_dt_card(r, b, kSleout, r.m_.output.sleout_dt);
+}
 void read_load_body_x(Reader& r, const KeywordBlock& b, const Options&) { read_load_body(r, b, 1); }
 void read_load_body_y(Reader& r, const KeywordBlock& b, const Options&) { read_load_body(r, b, 2); }
 void read_load_body_z(Reader& r, const KeywordBlock& b, const Options&) { read_load_body(r, b, 3); }
@@ -2299,7 +2398,7 @@ constexpr KeywordUse kRead = KeywordUse::read, kOutput = KeywordUse::output,
 // The first row is the *MAT_ family (dispatched by prefix, layouts from the plugins).
 //
 // Which keywords only warn, and why (every other keyword weft has no row for is an error):
-//   *DATABASE_... (every file weft does not write: d3thdt, elout, extent, history of shells,
+//   *DATABASE_... (every file weft does not write: d3thdt, extent, bndout, rwforc,
 //     cross sections, ...), *CONTROL_OUTPUT, *CONTROL_ENERGY (which energies LS-DYNA computes
 //     for its output; weft computes all of them), *CONTROL_MPP_... and *CONTROL_PARALLEL (how
 //     LS-DYNA decomposes the run). Keywords known to change the model and refused with a reason
@@ -2311,7 +2410,8 @@ const std::vector<HandlerEntry>& handler_table() {
       {"*TITLE", {}, read_title, kRead, "the model title (summary, output)", {{"card 1", kTitle}}},
       {"*COMMENT", {}, read_ignored, kCosmetic, "a comment"},
       {"*NODE", {}, read_node, kRead, "nodes", {{"each line", kNode}}},
-      {"*PART", {}, read_part, kRead, "parts (HEADING line, then card 2)", {{"card 2", kPart}}},
+      {"*PART", {"CONTACT"}, read_part, kRead, "parts (HEADING line, then card 2; _CONTACT: card 3)",
+       {{"card 2", kPart}, {"CONTACT card 3", kPartContact}}},
       {"*SECTION_SHELL", {"TITLE"}, read_section_shell, kRead, "shell sections (fields given to the element plugin)",
        {{"card 1", kShell1}, {"card 2", kShell2}}},
       {"*SECTION_SOLID", {"TITLE"}, read_section_solid, kRead, "solid sections", {{"card 1", kSolid1}}},
@@ -2324,6 +2424,10 @@ const std::vector<HandlerEntry>& handler_table() {
       {"*SET_NODE", {"LIST", "TITLE"}, read_set_node, kRead, "node sets", {{"card 1", kSetHead}, {"members", kIds8}}},
       {"*SET_PART", {"LIST", "TITLE"}, read_set_part, kRead, "part sets", {{"card 1", kSetHead}, {"members", kIds8}}},
       {"*SET_SEGMENT", {"TITLE"}, read_set_segment, kRead, "segment sets", {{"card 1", kSetHead}, {"segments", kSegment}}},
+      {"*SET_SOLID", {"LIST", "TITLE"}, read_set_solid, kRead, "solid element sets (*DATABASE_HISTORY_SOLID_SET)",
+       {{"card 1", kSetHead}, {"members", kIds8}}},
+      {"*SET_SHELL", {"LIST", "TITLE"}, read_set_shell, kRead, "shell element sets (*DATABASE_HISTORY_SHELL_SET)",
+       {{"card 1", kSetHead}, {"members", kIds8}}},
       {"*BOUNDARY_SPC", {"SET", "NODE", "ID"}, read_boundary_spc, kRead, "fixed translations",
        {{"ID line", kIdLine}, {"card 1", kSpc}}},
       {"*BOUNDARY_PRESCRIBED_MOTION", {"SET", "NODE", "ID"}, read_prescribed_motion, kRead,
@@ -2377,8 +2481,23 @@ const std::vector<HandlerEntry>& handler_table() {
       {"*DATABASE_MATSUM", {}, read_matsum, kRead, "matsum.csv interval", {{"card 1", kAsciiOut}}},
       {"*DATABASE_RCFORC", {}, read_rcforc, kRead, "rcforc.csv interval", {{"card 1", kAsciiOut}}},
       {"*DATABASE_NODOUT", {}, read_nodout, kRead, "nodout.csv interval", {{"card 1", kAsciiOut}}},
-      {"*DATABASE_HISTORY_NODE", {"SET"}, read_history_node, kRead, "nodes written to nodout.csv",
-       {{"members", kIds8}}},
+      {"*DATABASE_HISTORY_NODE", {"SET", "ID"}, read_history_node, kRead,
+       "nodes written to nodout.csv (_ID: ID HEADING lines, heading not used)",
+       {{"members", kIds8}, {"ID lines", kIdLine}}},
+      {"*DATABASE_HISTORY_SOLID", {"SET", "ID"}, read_history_solid, kRead,
+       "solid elements written to elout.csv (_SET: *SET_SOLID ids; _ID: ID HEADING lines)",
+       {{"members", kIds8}, {"ID lines", kIdLine}}},
+      {"*DATABASE_HISTORY_SHELL", {"SET", "ID"}, read_history_shell, kRead,
+       "shell elements written to elout.csv (_SET: *SET_SHELL ids; _ID: ID HEADING lines)",
+       {{"members", kIds8}, {"ID lines", kIdLine}}},
+      {"*DATABASE_ELOUT", {}, read_elout, kRead,
+       "elout.csv interval: time, element, part, alive, global stress xx yy zz xy yz zx, effective "
+       "plastic strain, shell thickness, internal energy of each *DATABASE_HISTORY_SOLID/_SHELL element",
+       {{"card 1", kElout}}},
+      {"*DATABASE_SLEOUT", {}, read_sleout, kRead,
+       "sleout.csv: per contact interface and output time, the work taken from surface A's and "
+       "surface B's nodes and the interface's sliding energy (glstat's share)",
+       {{"card 1", kSleout}}},
       {"*CONTACT_AUTOMATIC_SURFACE_TO_SURFACE", {"ID", "TITLE", "MPP"}, read_contact, kRead,
        "penalty contact (contact plugin)",
        {{"card 1", kContact1}, {"card 2", kContact2}, {"card 3", kContact3}, {"card A", kContactA},
@@ -2390,6 +2509,18 @@ const std::vector<HandlerEntry>& handler_table() {
        "as above; card 4 after card 3", {{"card 4", kContactEroding}}},
       {"*CONTACT_ERODING_SINGLE_SURFACE", {"ID", "TITLE", "MPP"}, read_contact, kRead,
        "as above; card 4 after card 3", {{"card 4", kContactEroding}}},
+      {"*CONTACT_ERODING_NODES_TO_SURFACE", {"ID", "TITLE", "MPP"}, read_contact, kRead,
+       "as above, one way (nodes of SURFA on segments of SURFB); card 4 after card 3",
+       {{"card 4", kContactEroding}}},
+      // LS-DYNA's non-automatic types search one side of each segment (its orientation) and
+      // ignore shell thickness unless told; weft runs them as the automatic types (two-sided,
+      // shells at +-t/2) and warns, since a deck that relied on one-sidedness differs.
+      {"*CONTACT_SURFACE_TO_SURFACE", {"ID", "TITLE", "MPP"}, read_contact, kRead,
+       "run as *CONTACT_AUTOMATIC_SURFACE_TO_SURFACE (two-sided, shells at +-t/2), a warning"},
+      {"*CONTACT_NODES_TO_SURFACE", {"ID", "TITLE", "MPP"}, read_contact, kRead,
+       "run as *CONTACT_AUTOMATIC_NODES_TO_SURFACE (two-sided, shells at +-t/2), a warning"},
+      {"*CONTACT_SINGLE_SURFACE", {"ID", "TITLE", "MPP"}, read_contact, kRead,
+       "run as *CONTACT_AUTOMATIC_SINGLE_SURFACE (two-sided, shells at +-t/2), a warning"},
       {"*CONTACT_TIED_SHELL_EDGE_TO_SURFACE", {"OFFSET", "ID", "TITLE", "MPP"}, read_contact, kRead,
        "tied nodes (core), cards as *CONTACT_AUTOMATIC_SURFACE_TO_SURFACE"},
       {"*CONTACT_TIED_NODES_TO_SURFACE", {"OFFSET", "ID", "TITLE", "MPP"}, read_contact, kRead,

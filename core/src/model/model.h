@@ -206,6 +206,19 @@ struct OutputRequests {
   std::vector<int64_t> history_nodes;
   std::vector<int64_t> history_node_sets;  // *DATABASE_HISTORY_NODE_SET: node set ids
   SourceLoc history_loc;  // the first *DATABASE_HISTORY_NODE card, for messages
+  // *DATABASE_HISTORY_SOLID/_SHELL (_SET: *SET_SOLID/_SHELL ids): elements written to
+  // elout.csv; *DATABASE_ELOUT / _SLEOUT intervals (elout.csv, sleout.csv).
+  std::vector<int64_t> history_solids, history_shells, history_solid_sets, history_shell_sets;
+  SourceLoc history_element_loc;  // the first *DATABASE_HISTORY_SOLID/_SHELL card
+  double elout_dt = 0.0, sleout_dt = 0.0;
+  bool sleout = false;  // *DATABASE_SLEOUT given: sleout.csv per contact interface
+};
+// *SET_SOLID / *SET_SHELL (element sets; only *DATABASE_HISTORY_*_SET refers to them so far).
+struct ElementSet {
+  int64_t id = 0;
+  bool shell = false;
+  std::vector<int64_t> elements;
+  SourceLoc loc;
 };
 // *INTERFACE_SPRINGBACK_LSDYNA: write the end state of the run as an ASCII dynain file.
 struct Springback {
@@ -287,6 +300,7 @@ struct Model {
   std::vector<NodeSet> node_sets;
   std::vector<PartSet> part_sets;
   std::vector<SegmentSet> segment_sets;
+  std::vector<ElementSet> element_sets;  // *SET_SOLID and *SET_SHELL
   std::vector<Curve> curves;
   std::vector<Table> tables;
   std::vector<Spc> spcs;

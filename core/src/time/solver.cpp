@@ -17,8 +17,10 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "contact/side_energy.h"
 #include "contact/surfaces.h"
 #include "contact/ties.h"
+#include "io/history_out.h"
 #include "io/output.h"
 #include "io/output_lock.h"
 #include "model/input_error.h"
@@ -136,6 +138,7 @@ struct Solver::Impl {
     bool active = false;  // inside [BT, DT] last cycle: a contact (re)born searches afresh
     double resultant[3] = {0, 0, 0};
     double sliding = 0.0;  // this interface's share of the sliding energy
+    SideEnergy side;       // *DATABASE_SLEOUT: the work on each surface (sleout.csv)
   };
   std::vector<ContactRun> contacts;
   std::vector<double> f_con;           // contact forces of this cycle [3n]
@@ -189,6 +192,10 @@ struct Solver::Impl {
   std::vector<Wall> walls;
   std::map<int64_t, const Curve*> curves;
   std::vector<int32_t> history_nodes;
+  // *DATABASE_HISTORY_SOLID/_SHELL elements (group, element) for elout.csv, in request order.
+  std::vector<std::pair<int32_t, int64_t>> history_elements;
+  void setup_history_elements(Diagnostics& d);
+  bool sleout = false;  // *DATABASE_SLEOUT with contacts: SideEnergy kept per interface
 
   double t = 0.0, dt_prev = 0.0, dt_next = 0.0, dt_initial = 0.0;
   int64_t cycle = 0;
@@ -1259,6 +1266,7 @@ void Solver::Impl::rebuild_surfaces() {
     c.surf_a = build_surface(c.req_a, sources, x0.data(), nn);
     if (c.has_b) c.surf_b = build_surface(c.req_b, sources, x0.data(), nn);
     c.contact->bind(c.surf_a.view(), c.has_b ? c.surf_b.view() : ContactSurface{});
+    if (sleout) c.side.bind(c.surf_a.nodes, c.has_b ? c.surf_b.nodes : std::vector<int32_t>{});
   }
   contact_shells = false;
   for (const auto& c : contacts)
@@ -1338,12 +1346,52 @@ void Solver::Impl::setup_contacts(Diagnostics& d) {
     }
     contacts.push_back(std::move(run));
   }
+  sleout = model.output.sleout && !contacts.empty();
   if (!contacts.empty()) rebuild_surfaces();
   setup_ties(d, tied_defs);
+  setup_history_elements(d);
   for (const auto& bl : model.body_loads) {
     auto it = curves.find(bl.lcid);
     if (it == curves.end()) continue;  // validate_model reported it
     body_loads.push_back({bl.dir, it->second, bl.sf});
+  }
+}
+
+// *DATABASE_HISTORY_SOLID/_SHELL (and their _SET forms): each element once, in request order.
+// Solids and shells are numbered apart in LS-DYNA, so each keyword looks in its own family.
+void Solver::Impl::setup_history_elements(Diagnostics& d) {
+  const auto& o = model.output;
+  for (int shell = 0; shell < 2; ++shell) {
+    const auto& ids = shell ? o.history_shells : o.history_solids;
+    const auto& sets = shell ? o.history_shell_sets : o.history_solid_sets;
+    if (ids.empty() && sets.empty()) continue;
+    const std::string kw = shell ? "*DATABASE_HISTORY_SHELL" : "*DATABASE_HISTORY_SOLID";
+    std::unordered_map<int64_t, std::pair<int32_t, int64_t>> where;
+    for (size_t gi = 0; gi < groups.size(); ++gi)
+      if (groups[gi].traits.is_shell == (shell == 1))
+        for (int64_t e = 0; e < groups[gi].n; ++e) where.emplace(groups[gi].ids[e], std::pair{static_cast<int32_t>(gi), e});
+    std::unordered_set<int64_t> seen;
+    auto add = [&](int64_t id, const std::string& via) {
+      if (!seen.insert(id).second) return;
+      auto it = where.find(id);
+      if (it == where.end())
+        d.error(o.history_element_loc, "", via + ": " + (shell ? "shell" : "solid") + " element " +
+                                               std::to_string(id) + " does not exist");
+      else
+        history_elements.push_back(it->second);
+    };
+    for (int64_t id : ids) add(id, kw);
+    for (int64_t sid : sets) {
+      const ElementSet* set = nullptr;
+      for (const auto& es : model.element_sets)
+        if (es.id == sid && es.shell == (shell == 1)) set = &es;
+      if (!set) {
+        d.error(o.history_element_loc, "", kw + "_SET: " + (shell ? "*SET_SHELL " : "*SET_SOLID ") +
+                                               std::to_string(sid) + " does not exist");
+        continue;
+      }
+      for (int64_t id : set->elements) add(id, kw + "_SET " + std::to_string(sid));
+    }
   }
 }
 
@@ -1519,6 +1567,7 @@ Status Solver::Impl::contact_forces(std::string& why) {
     c.active = t >= c.def->birth && t <= c.def->death;
     if (!c.active) {
       for (double& r : c.resultant) r = 0.0;
+      if (sleout && was_active) c.side.idle();
       continue;
     }
     ContactStep st;
@@ -1529,11 +1578,13 @@ Status Solver::Impl::contact_forces(std::string& why) {
     st.force = f_con.data();
     Status s = Status::ok;
     if (!was_active || c.contact->needs_search(st)) s = c.contact->search(st);
+    if (sleout) c.side.before(f_con.data());
     if (s == Status::ok) s = c.contact->force(st);
     if (s != Status::ok) {
       why = "contact " + std::to_string(c.def->id) + ": " + to_string(s);
       return s;
     }
+    if (sleout) c.side.after(f_con.data(), v.data(), dt_prev);
     en.sliding += st.sliding_energy;
     c.sliding += st.sliding_energy;
     for (int k = 0; k < 3; ++k) c.resultant[k] = st.resultant[k];
@@ -1731,6 +1782,8 @@ RunResult Solver::run() {
   const bool files = I.opt.write_files;
   std::unique_ptr<XdmfWriter> xdmf;
   std::unique_ptr<CsvWriter> glstat, matsum, nodout, rcforc, erosion;
+  std::unique_ptr<EloutWriter> elout;
+  std::unique_ptr<SleoutWriter> sleout;
 
   // Output mesh views (static).
   std::vector<std::vector<int64_t>> fam_ids(2), fam_parts(2);
@@ -1798,6 +1851,8 @@ RunResult Solver::run() {
           std::vector<std::string>{"time", "node_id", "x_displacement", "y_displacement",
                                    "z_displacement", "x_velocity", "y_velocity", "z_velocity",
                                    "x_acceleration", "y_acceleration", "z_acceleration"});
+    if (!I.history_elements.empty()) elout = std::make_unique<EloutWriter>(I.opt.out_dir + "/elout.csv");
+    if (I.sleout) sleout = std::make_unique<SleoutWriter>(I.opt.out_dir + "/sleout.csv");
   }
 
   auto write_state = [&]() {
@@ -1945,6 +2000,23 @@ RunResult Solver::run() {
                      I.x[3 * i + 1] - I.x0[3 * i + 1], I.x[3 * i + 2] - I.x0[3 * i + 2],
                      I.v[3 * i], I.v[3 * i + 1], I.v[3 * i + 2], I.a[3 * i], I.a[3 * i + 1],
                      I.a[3 * i + 2]});
+    if (elout)
+      for (const auto& [gi, el] : I.history_elements) {
+        Group& g = I.groups[gi];
+        EloutRow r;
+        r.element = g.ids[el];
+        r.part = g.part_id;
+        r.shell = g.traits.is_shell;
+        r.alive = g.alive[el] != 0;
+        ElementBlock b = I.block_view(g, el, 1);
+        g.element->global_stress(b, r.stress);
+        g.element->thickness(b, &r.thickness);
+        if (g.minfo.eps_p_index >= 0) r.eps_p = g.mat_state[el * g.minfo.state_size + g.minfo.eps_p_index];
+        r.internal_energy = g.ie[el];
+        elout->write(I.t, r);
+      }
+    if (sleout)
+      for (const auto& c : I.contacts) sleout->write(I.t, c.def->id, c.side.energy_a, c.side.energy_b, c.sliding);
   };
 
   // Output intervals: LS-DYNA writes nothing that was not requested; weft defaults to 100
@@ -1955,6 +2027,8 @@ RunResult Solver::run() {
   if (I.model.output.matsum_dt > 0) hist_dt = hist_dt > 0 ? std::min(hist_dt, I.model.output.matsum_dt) : I.model.output.matsum_dt;
   if (I.model.output.rcforc_dt > 0) hist_dt = hist_dt > 0 ? std::min(hist_dt, I.model.output.rcforc_dt) : I.model.output.rcforc_dt;
   if (I.model.output.nodout_dt > 0) hist_dt = hist_dt > 0 ? std::min(hist_dt, I.model.output.nodout_dt) : I.model.output.nodout_dt;
+  for (double dt_o : {I.model.output.elout_dt, I.model.output.sleout_dt})
+    if (dt_o > 0) hist_dt = hist_dt > 0 ? std::min(hist_dt, dt_o) : dt_o;
   if (hist_dt <= 0) hist_dt = span / 100;
   double next_d3 = 0.0, next_hist = 0.0;
 
@@ -1972,7 +2046,7 @@ RunResult Solver::run() {
   // How far each output file had got at the last good state: a failed run cuts them back
   // there, so its histories and states end where its final state is.
   struct OutputMarks {
-    uint64_t glstat = 0, matsum = 0, nodout = 0, rcforc = 0, erosion = 0;
+    uint64_t glstat = 0, matsum = 0, nodout = 0, rcforc = 0, erosion = 0, elout = 0, sleout = 0;
     int64_t states = 0;
   } good_marks;
   auto output_marks = [&]() {
@@ -1982,6 +2056,8 @@ RunResult Solver::run() {
     if (nodout) mk.nodout = nodout->size();
     if (rcforc) mk.rcforc = rcforc->size();
     if (erosion) mk.erosion = erosion->size();
+    if (elout) mk.elout = elout->size();
+    if (sleout) mk.sleout = sleout->size();
     if (xdmf) mk.states = xdmf->states_written();
     return mk;
   };
@@ -2220,6 +2296,8 @@ RunResult Solver::run() {
         if (nodout) nodout->truncate(good_marks.nodout);
         if (rcforc) rcforc->truncate(good_marks.rcforc);
         if (erosion) erosion->truncate(good_marks.erosion);
+        if (elout) elout->truncate(good_marks.elout);
+        if (sleout) sleout->truncate(good_marks.sleout);
         if (xdmf) xdmf->discard_states_from(good_marks.states);
         char tg[32];  // enough digits to find the state in the files
         std::snprintf(tg, sizeof tg, "%.10g", I.t);
@@ -2244,6 +2322,8 @@ RunResult Solver::run() {
     if (nodout) nodout->flush();
     if (rcforc) rcforc->flush();
     if (erosion) erosion->flush();
+    if (elout) elout->flush();
+    if (sleout) sleout->flush();
     if (xdmf) xdmf->close();
   } catch (const std::exception& ex) {
     if (res.status == RunResult::Status::completed) res.status = RunResult::Status::failed;
@@ -2660,6 +2740,9 @@ std::vector<std::string> Solver::restore_state(const RunState& s) {
     I.contacts[c].active = false;
     notes.push_back("contact " + std::to_string(I.contacts[c].def->id) +
                     ": searched afresh; its friction history (tangential springs) starts from zero");
+    if (I.sleout)  // the run state holds each interface's total only
+      notes.push_back("contact " + std::to_string(I.contacts[c].def->id) +
+                      ": sleout.csv surfa_energy/surfb_energy count from the restart (total_energy goes on)");
   }
   if (any_dead && !I.contacts.empty()) I.surfaces_dirty = true;
   I.en = s.energies;

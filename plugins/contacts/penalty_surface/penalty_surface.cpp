@@ -76,7 +76,9 @@ class PenaltySurface final : public weft::Contact {
   static std::vector<std::string> keywords() {
     return {"*CONTACT_AUTOMATIC_SURFACE_TO_SURFACE", "*CONTACT_AUTOMATIC_SINGLE_SURFACE",
             "*CONTACT_AUTOMATIC_NODES_TO_SURFACE", "*CONTACT_ERODING_SURFACE_TO_SURFACE",
-            "*CONTACT_ERODING_SINGLE_SURFACE"};
+            "*CONTACT_ERODING_SINGLE_SURFACE", "*CONTACT_ERODING_NODES_TO_SURFACE",
+            // LS-DYNA's non-automatic types, run as the automatic ones (the reader warns).
+            "*CONTACT_SURFACE_TO_SURFACE", "*CONTACT_NODES_TO_SURFACE", "*CONTACT_SINGLE_SURFACE"};
   }
   static weft::ParamSpec params() {
     const double inf = INFINITY;
