@@ -221,4 +221,46 @@ TEST(OutputHistories, KeywordsReadRefusedAndWarned) {
   EXPECT_EQ(pc.parts[0].id, 1);
 }
 
+// The contact keywords added for field decks: read and validated against the real plugin;
+// the non-automatic ones say that they run as the automatic type.
+TEST(OutputHistories, NewContactKeywordsReadValidateAndWarn) {
+  const std::string model =
+      "*KEYWORD\n*CONTROL_TERMINATION\n1.0\n*PART\na\n1,1,1\n*PART\nb\n2,1,1\n"
+      "*SECTION_SOLID\n1,1\n*MAT_ELASTIC\n1,7850.0,2.1e11,0.3\n*NODE\n";
+  std::string nodes;
+  for (int k = 0; k < 16; ++k)
+    nodes += std::to_string(k + 1) + "," + std::to_string(k & 1) + "," + std::to_string((k >> 1) & 1) + "," +
+             std::to_string((k >> 2) + (k >= 8 ? 0.1 : 0.0)) + "\n";
+  const std::string elems = "*ELEMENT_SOLID\n1,1,1,2,4,3,5,6,8,7\n2,2,9,10,12,11,13,14,16,15\n";
+  struct Case {
+    const char* kw;
+    bool warned, eroding, single, nodes_to_surface;
+  };
+  for (const Case& c : {Case{"*CONTACT_ERODING_NODES_TO_SURFACE", false, true, false, true},
+                        Case{"*CONTACT_SURFACE_TO_SURFACE", true, false, false, false},
+                        Case{"*CONTACT_NODES_TO_SURFACE", true, false, false, true},
+                        Case{"*CONTACT_SINGLE_SURFACE", true, false, true, false}}) {
+    std::string deck = model + nodes + elems + c.kw + "\n" + (c.single ? "5,0,5\n" : "2,1,3,3\n") + "0.1\n\n";
+    if (c.eroding) deck += "0,1,0\n";
+    deck += "*END\n";
+    weft::ReadOptions o;
+    o.validate = true;
+    const weft::Model m = read(deck, o);
+    ASSERT_EQ(m.contacts.size(), 1u) << c.kw;
+    EXPECT_EQ(m.contacts[0].keyword, c.kw);
+    EXPECT_EQ(m.contacts[0].eroding, c.eroding) << c.kw;
+    EXPECT_EQ(m.contacts[0].single_surface, c.single) << c.kw;
+    EXPECT_EQ(m.contacts[0].nodes_to_surface, c.nodes_to_surface) << c.kw;
+    bool warned = false;
+    for (const auto& w : m.warnings) warned = warned || w.find("run as the automatic type") != std::string::npos;
+    EXPECT_EQ(warned, c.warned) << c.kw;
+    // --strict makes the warning an error, so a deck that relies on one-sidedness can be caught.
+    if (c.warned) {
+      weft::ReadOptions strict = o;
+      strict.strict = true;
+      EXPECT_THROW(read(deck, strict), weft::InputError) << c.kw;
+    }
+  }
+}
+
 }  // namespace
