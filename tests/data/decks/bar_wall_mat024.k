@@ -1,6 +1,6 @@
 *KEYWORD
-$ Written for weft's corpus; keywords of ansys/example-data ls-dyna/Bar_Impact
-$ (a bar meshed with hexahedra onto a rigid wall). MAT_024 hardening from LCSS,
+$ Written for weft's corpus: a bar-impact deck (hexahedral bar onto a rigid wall,
+$ as ansys/example-data ls-dyna/Bar_Impact sets up; that deck was not read). MAT_024 from LCSS,
 $ *RIGIDWALL_PLANAR_ID. Units mm, ms, kg, kN, GPa.
 *TITLE
 aluminium bar end-on into a rigid wall, MAT_024 with a curve

@@ -195,8 +195,8 @@ projectile_plate()
 # ---------------------------------------------------------------- bird-strike-like null material
 def bird():
     d = Deck("soft projectile (MAT_NULL + linear polynomial EOS) on a shell panel",
-             ["Written for weft's corpus in the manner of bird-strike decks (ansys/example-data",
-              "pydpf-composites/lsdyna_bird_strike): a water-like slug (MAT_NULL, EOS_LINEAR_POLYNOMIAL)",
+             ["Written for weft's corpus: a soft-projectile (bird-strike-type) deck, a water-like slug",
+              "(MAT_NULL, EOS_LINEAR_POLYNOMIAL)",
               "on a clamped aluminium shell panel, *CONTACT_ERODING_NODES_TO_SURFACE, erosion of the",
               "slug by *MAT_ADD_EROSION EFFEPS. Units mm, ms, kg, kN, GPa."])
     std_controls(d, 0.05, 1.0e-3)
@@ -233,8 +233,8 @@ bird()
 # ---------------------------------------------------------------- bar impact on a wall, MAT_024
 def bar_wall():
     d = Deck("aluminium bar end-on into a rigid wall, MAT_024 with a curve",
-             ["Written for weft's corpus; keywords of ansys/example-data ls-dyna/Bar_Impact",
-              "(a bar meshed with hexahedra onto a rigid wall). MAT_024 hardening from LCSS,",
+             ["Written for weft's corpus: a bar-impact deck (hexahedral bar onto a rigid wall,",
+              "as ansys/example-data ls-dyna/Bar_Impact sets up; that deck was not read). MAT_024 from LCSS,",
               "*RIGIDWALL_PLANAR_ID. Units mm, ms, kg, kN, GPa."])
     std_controls(d, 0.03, 5.0e-4)
     d.kw("*DATABASE_ELOUT", (5.0e-4, 1), comment="      dt    binary      lcur     ioopt   option1   option2   option3   option4")

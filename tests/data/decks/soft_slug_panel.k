@@ -1,6 +1,6 @@
 *KEYWORD
-$ Written for weft's corpus in the manner of bird-strike decks (ansys/example-data
-$ pydpf-composites/lsdyna_bird_strike): a water-like slug (MAT_NULL, EOS_LINEAR_POLYNOMIAL)
+$ Written for weft's corpus: a soft-projectile (bird-strike-type) deck, a water-like slug
+$ (MAT_NULL, EOS_LINEAR_POLYNOMIAL)
 $ on a clamped aluminium shell panel, *CONTACT_ERODING_NODES_TO_SURFACE, erosion of the
 $ slug by *MAT_ADD_EROSION EFFEPS. Units mm, ms, kg, kN, GPa.
 *TITLE
