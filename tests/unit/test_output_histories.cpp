@@ -3,7 +3,10 @@
 // plugins, read back and checked against closed forms:
 //  - one-element bars pulled at constant speed (tests/data/output/bar_elout.k): elastic
 //    sigma_xx = E ln(1 + u/L) (hypoelastic uniaxial stress integrates the rate of deformation),
-//    perfectly plastic sigma_xx = SIGY and eps_p = ln(1 + u/L) - SIGY/E, u from nodout.csv;
+//    for a hexahedron and a bending shell (plane stress, constant thickness), perfectly plastic
+//    sigma_xx = SIGY and eps_p = ln(1 + u/L) - SIGY/E, u from nodout.csv; elastic energy
+//    E V0 (eps^2/2 + c eps^3/3), c = 1 - 2 nu (solid) or 1 - nu (shell, thickness kept): the
+//    work of the Cauchy stress on the current volume;
 //  - a block on a block (tests/data/output/block_sleout.k): sleout total_energy is glstat's
 //    sliding_interface_energy (one interface) and surfa + surfb is that energy;
 //  - a run stopped by its energy error limit: every history ends at the same last good time;
@@ -94,11 +97,12 @@ TEST(OutputHistories, EloutStressAndPlasticStrainOfPulledBarsMatchClosedForm) {
   for (const auto& r : el.rows) {
     const double t = r[el.col("time")];
     const int id = static_cast<int>(r[el.col("element_id")]);
-    ASSERT_TRUE(id == 1 || id == 2);
+    ASSERT_TRUE(id == 1 || id == 2 || id == 3);
     EXPECT_EQ(r[el.col("part_id")], id);
-    EXPECT_EQ(r[el.col("shell")], 0.0);
+    EXPECT_EQ(r[el.col("shell")], id == 3 ? 1.0 : 0.0);
+    EXPECT_EQ(r[el.col("thickness")], id == 3 ? 0.001 : 0.0);
     EXPECT_EQ(r[el.col("alive")], 1.0);
-    const auto it = ux.find({t, id == 1 ? 7 : 17});
+    const auto it = ux.find({t, id == 1 ? 7 : id == 2 ? 17 : 23});
     ASSERT_NE(it, ux.end()) << "no nodout row at t = " << t;
     const double eps = std::log1p(it->second / L);
     const double sxx = r[el.col("sig_xx")];
@@ -108,11 +112,13 @@ TEST(OutputHistories, EloutStressAndPlasticStrainOfPulledBarsMatchClosedForm) {
     // of the final axial stress); nothing else.
     EXPECT_LT(std::abs(r[el.col("sig_yy")]), 1e-3 * E * 0.01);
     EXPECT_LT(std::abs(r[el.col("sig_zz")]), 1e-3 * E * 0.01);
-    if (id == 1) {
+    if (id == 1 || id == 3) {
+      const double c = id == 1 ? 1.0 - 2.0 * 0.3 : 1.0 - 0.3;
+      const double v0 = id == 1 ? L * L * L : L * L * 0.001;
+      const double w = E * v0 * (eps * eps / 2.0 + c * eps * eps * eps / 3.0);
       EXPECT_NEAR(sxx, E * eps, 1.5e-3 * E * eps) << "t = " << t;
       EXPECT_EQ(r[el.col("eff_plastic_strain")], 0.0);
-      // Elastic energy of the unit cell: E eps^2 / 2 x volume.
-      EXPECT_NEAR(r[el.col("internal_energy")], 0.5 * E * eps * eps * L * L * L, 5e-3 * 0.5 * E * eps * eps * L * L * L);
+      EXPECT_NEAR(r[el.col("internal_energy")], w, 1e-3 * w) << "element " << id << ", t = " << t;
       ++checked_elastic;
     } else {
       EXPECT_NEAR(sxx, SIGY, 1e-4 * SIGY) << "t = " << t;
@@ -120,7 +126,7 @@ TEST(OutputHistories, EloutStressAndPlasticStrainOfPulledBarsMatchClosedForm) {
       ++checked_plastic;
     }
   }
-  EXPECT_GE(checked_elastic, 9);
+  EXPECT_GE(checked_elastic, 18);
   EXPECT_GE(checked_plastic, 9);
 }
 

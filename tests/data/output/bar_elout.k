@@ -1,6 +1,6 @@
 *KEYWORD
 *TITLE
-two one-element bars pulled in x (elastic, perfectly plastic): elout.csv against E*strain
+one-element bars pulled in x (elastic and perfectly plastic hexahedra, elastic shell): elout.csv against E*strain
 $ SI units. Each bar: unit cell of side L = 0.01 m, symmetry planes x=0, y=0, z=0, face x=L
 $ pulled at V = 0.1 m/s (and started with the matching linear velocity field, so no wave).
 *CONTROL_TERMINATION
@@ -13,9 +13,12 @@ $ pulled at V = 0.1 m/s (and started with the matching linear velocity field, so
 1
 *DATABASE_HISTORY_SOLID_SET
 1
+*DATABASE_HISTORY_SHELL
+3
 *DATABASE_HISTORY_NODE_ID
 7,pulled corner of bar 1
 17,pulled corner of bar 2
+23,pulled corner of the shell
 *SET_SOLID
 1
 2
@@ -25,8 +28,14 @@ elastic bar
 *PART
 plastic bar
 2,1,2
+*PART
+elastic shell
+3,2,1
 *SECTION_SOLID
 1,1
+*SECTION_SHELL
+2,2,1.0,2
+0.001,0.001,0.001,0.001
 *MAT_ELASTIC
 1,7850.0,2.1e11,0.3
 *MAT_PLASTIC_KINEMATIC
@@ -49,6 +58,12 @@ plastic bar
 16,0.01,0.03,0.01
 17,0.01,0.04,0.01
 18,0.0,0.04,0.01
+21,0.0,0.06,0.0
+22,0.01,0.06,0.0
+23,0.01,0.07,0.0
+24,0.0,0.07,0.0
+*ELEMENT_SHELL
+3,3,21,22,23,24
 *ELEMENT_SOLID
 1,1,1,2,3,4,5,6,7,8
 2,2,11,12,13,14,15,16,17,18
@@ -64,6 +79,16 @@ plastic bar
 *SET_NODE_LIST
 4
 2,3,6,7,12,13,16,17
+22,23
+*SET_NODE_LIST
+21
+21,24
+*SET_NODE_LIST
+22
+21,22
+*SET_NODE_LIST
+23
+21,22,23,24
 *SET_NODE_LIST
 11
 11,14,15,18
@@ -80,6 +105,9 @@ plastic bar
 11,0,1,0,0
 12,0,0,1,0
 13,0,0,0,1
+21,0,1,0,0
+22,0,0,1,0
+23,0,0,0,1
 *BOUNDARY_PRESCRIBED_MOTION_SET
 4,1,0,1,1.0
 *DEFINE_CURVE
