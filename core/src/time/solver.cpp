@@ -1375,8 +1375,8 @@ void Solver::Impl::setup_history_elements(Diagnostics& d) {
       if (!seen.insert(id).second) return;
       auto it = where.find(id);
       if (it == where.end())
-        d.error(o.history_element_loc, "", via + ": " + (shell ? "shell" : "solid") + " element " +
-                                               std::to_string(id) + " does not exist");
+        d.error(o.history_element_loc, "", (via == kw ? std::string() : via + ": ") + (shell ? "shell" : "solid") +
+                                               " element " + std::to_string(id) + " does not exist");
       else
         history_elements.push_back(it->second);
     };
@@ -1386,8 +1386,8 @@ void Solver::Impl::setup_history_elements(Diagnostics& d) {
       for (const auto& es : model.element_sets)
         if (es.id == sid && es.shell == (shell == 1)) set = &es;
       if (!set) {
-        d.error(o.history_element_loc, "", kw + "_SET: " + (shell ? "*SET_SHELL " : "*SET_SOLID ") +
-                                               std::to_string(sid) + " does not exist");
+        d.error(o.history_element_loc, "", kw + "_SET " + std::to_string(sid) + ": " +
+                                               (shell ? "*SET_SHELL " : "*SET_SOLID ") + std::to_string(sid) + " does not exist");
         continue;
       }
       for (int64_t id : set->elements) add(id, kw + "_SET " + std::to_string(sid));
