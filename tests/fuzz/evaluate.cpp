@@ -246,6 +246,9 @@ Outcome evaluate_with(Read read, const std::shared_ptr<const Registry>& reg, con
   } catch (const InputError& e) {
     out.kind = Outcome::Kind::error;
     out.errors = e.messages();
+    // The reader's warnings travel with its errors (a misspelt *DATABASE_ keyword warns even
+    // in a deck refused for something else).
+    if (out.warnings.empty()) out.warnings = e.warnings();
     out.error_count = out.errors.size();
     if (out.fingerprint.empty()) out.fingerprint = "error:" + std::to_string(e.messages().size());
   } catch (const std::exception& e) {

@@ -447,6 +447,18 @@ class Reader {
       c.policy_done = true;
       for (size_t i = 0; i < c.size(); ++i) {
         const FieldDef& f = c.def(i);
+        // A field without effect is still converted, so that an undefined &parameter or text
+        // in a number field is an error there too (nothing else reads it).
+        if (f.use == FieldUse::no_effect && f.kind != FieldKind::text && !c.blank(i) &&
+            std::string_view(f.name) != "-") {
+          const size_t n0 = c.errors().size();
+          (void)c.real(i, f.deflt);
+          if (c.errors().size() > n0 &&
+              std::find(c.errors().begin(), c.errors().begin() + static_cast<long>(n0), c.errors().back()) !=
+                  c.errors().begin() + static_cast<long>(n0))
+            c.errors().pop_back();
+          continue;
+        }
         if ((f.use != FieldUse::refused && f.use != FieldUse::output) || c.blank(i) ||
             std::string_view(f.name) == "-")
           continue;
