@@ -319,12 +319,14 @@ TEST(Loads, cube_thrown_at_each_geometric_wall_rebounds_without_penetration) {
     EXPECT_GT(worst, -1e-9) << cs.name << ": deepest node " << worst;
     EXPECT_GT(total_momentum(s, 2) / (M * v0), 0.05) << cs.name << ": no rebound";
     EXPECT_GT(r.energies.rigidwall, 0.0) << cs.name;
-    // The flat faces stop a whole face of nodes at once; the stonewall's accounting then leaves
-    // -5.6 % here, bit for bit what *RIGIDWALL_PLANAR gives on this cube (checked below): a
-    // property of weft's stonewall bookkeeping, not of the shapes. The curved walls, which
-    // take the nodes one after another, stay within 2 %.
+    // Each kick's second half is booked with the velocity the wall left (solver.cpp
+    // apply_constraints; exact for a free node stopped on a wall, and the corpus strip on a flat
+    // wall went from -9.4 % to 2e-8). Booked with the next cycle's velocity, as before, the flat
+    // faces here were at -5.6 % and the curved walls near 2 %. Still open: a whole face stopped
+    // at once ends at +2.3 % (7.7 % during the impact) on the flat walls, the curved ones at
+    // 0.2-0.4 %; the cause is not found yet, so these bounds record it rather than hide it.
     const bool flat_face = kw == "FLAT" || kw == "PRISM";
-    EXPECT_LT(std::fabs(r.energy_error), flat_face ? 0.06 : 0.02)
+    EXPECT_LT(std::fabs(r.energy_error), flat_face ? 0.03 : 0.005)
         << cs.name << " (largest during the run " << r.energy_error_max << ")";
     if (kw == "FLAT") flat_error = r.energy_error;
   }
@@ -510,4 +512,18 @@ TEST(Loads, bad_input_is_named) {
   EXPECT_TRUE(has_message(e, "*INITIAL_VELOCITY_NODE 3: ICID = 12: no *DEFINE_COORDINATE_ 12"));
   EXPECT_TRUE(has_message(e, "*RIGIDWALL_GEOMETRIC_SPHERE_MOTION: option _MOTION not implemented"));
   EXPECT_TRUE(has_message(e, "*RIGIDWALL_GEOMETRIC_CYLINDER 0: RADCYL = -1: a radius > 0 is required"));
+}
+
+// A cantilevered shell strip thrown onto a flat wall with full friction (FRIC 1, the corpus deck
+// tests/data/decks/rigidwall_flat_plate.k): nodes land one row after another and stick, so the
+// kicked velocities are not zero at the next cycle. Its energy balance is exact only when each
+// kick's second half is booked with the velocity the wall left at the kick (it was -9.4 % when
+// booked with the next cycle's velocity).
+TEST(Loads, strip_sticking_on_a_flat_wall_keeps_the_energy_balance) {
+  const std::string deck = std::string(WEFT_SOURCE_DIR) + "/tests/data/decks/rigidwall_flat_plate.k";
+  weft::Solver s(weft::read_deck(deck, *plugins()), plugins(), quiet_run());
+  const auto r = s.run();
+  ASSERT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+  EXPECT_GT(r.energies.rigidwall, 0.3 * r.energies.initial_total) << "the wall took little energy";
+  EXPECT_LT(std::fabs(r.energy_error_max), 1e-6);
 }

@@ -262,6 +262,7 @@ void fields(IO& io, S& s) {
     io.pod(k.dof);
     io.pod(k.impulse);
     io.pod(k.wall);
+    io.pod(k.work2);
   }
   // Written as its bytes: it must have no padding (energy_check.h keeps it so).
   static_assert(sizeof(EnergyCheck) == 6 * sizeof(double) + 2 * sizeof(int32_t) + 2 * sizeof(int64_t));

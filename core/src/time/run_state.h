@@ -72,6 +72,7 @@ struct RunStateKick {
   int64_t dof = 0;  // 3 x node index + component
   double impulse = 0.0;
   bool wall = false;
+  double work2 = 0.0;  // the energy of its second half, booked at the next cycle
 };
 
 struct RunState {

@@ -127,6 +127,7 @@ struct Solver::Impl {
     int64_t dof;
     double impulse;
     bool wall;
+    double work2 = 0.0;  // the second half, 1/2 I.v^{n+1/2} (the constrained velocity), due at n+1
   };
   std::vector<Kick> kicks, kicks_prev;  // constraint impulses of this and the last cycle
   // Contact interfaces (plugins) with the surfaces the core built for them.
@@ -1305,11 +1306,14 @@ void Solver::Impl::apply_constraints(double dt_avg, double dt_new, double t_new)
       kicks.push_back({k.dof, k.impulse, true});
     }
   }
-  // Second halves of last cycle's kicks, with this cycle's constrained velocities.
+  // Second halves of last cycle's kicks. KE^{n+1} - KE^n = 1/2 v^{n+1/2}.M (v^{n+3/2} - v^{n-1/2})
+  // holds the kick of cycle n through v^{n+1/2}: its second half is 1/2 I.v^{n+1/2} with the
+  // velocity the constraints left at cycle n (not this cycle's v^{n+3/2}: that booked the wrong
+  // energy wherever a kicked dof moved on, e.g. a node sliding on a wall with friction).
   for (const auto& kk : kicks_prev) {
-    const double w = 0.5 * kk.impulse * v[kk.dof];
-    if (kk.wall) en.rigidwall -= w; else en.external_work += w;
+    if (kk.wall) en.rigidwall -= kk.work2; else en.external_work += kk.work2;
   }
+  for (auto& k : kicks) k.work2 = 0.5 * k.impulse * v[k.dof];
   std::swap(kicks, kicks_prev);
 }
 
@@ -2861,7 +2865,7 @@ RunState Solver::take_state() const {
   }
   s.energies = I.en;
   s.added_mass = I.added_mass;
-  for (const auto& k : I.kicks_prev) s.kicks.push_back({k.dof, k.impulse, k.wall});
+  for (const auto& k : I.kicks_prev) s.kicks.push_back({k.dof, k.impulse, k.wall, k.work2});
   s.energy_check = I.echeck;
   return s;
 }
@@ -2930,7 +2934,7 @@ std::vector<std::string> Solver::restore_state(const RunState& s) {
   I.en = s.energies;
   I.added_mass = s.added_mass;
   I.kicks_prev.clear();
-  for (const auto& k : s.kicks) I.kicks_prev.push_back({k.dof, k.impulse, k.wall});
+  for (const auto& k : s.kicks) I.kicks_prev.push_back({k.dof, k.impulse, k.wall, k.work2});
   I.echeck = s.energy_check;
   I.good = Impl::GoodState{};
   I.part_energy_prev.clear();
