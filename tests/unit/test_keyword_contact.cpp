@@ -412,9 +412,10 @@ TEST(KeywordContact, ControlContactRefusesWhatItDoesNotApply) {
                            "      0.05       1.0         1         1         2\n"
                            "         1                                     0.0                             1\n";
   const auto e = errors(deck);
-  ASSERT_EQ(e.size(), 2u);
-  EXPECT_EQ(e[0], at(deck, "      0.05") + "*CONTROL_CONTACT: RWPNAL = 1.0 not implemented (weft's rigid walls are stonewalls)");
-  EXPECT_EQ(e[1], at(deck, "         1                 ") +
+  // RWPNAL acts only where there is a rigid wall (none here): validate.cpp refuses it there
+  // (KeywordErrors.RwpnalIsRefusedOnlyWhereThereIsARigidWall).
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0], at(deck, "         1                 ") +
                       "*CONTROL_CONTACT: TIEDPRJ = 1 not implemented (tied nodes are projected onto their segment (as 0))");
   weft::ReadOptions allow;
   allow.validate = allow.allow_unsupported = true;
@@ -423,7 +424,7 @@ TEST(KeywordContact, ControlContactRefusesWhatItDoesNotApply) {
   EXPECT_EQ(m.control_contact.shlthk, 1);
   EXPECT_EQ(m.control_contact.penopt, 2);
   EXPECT_DOUBLE_EQ(m.control_contact.xpene, 4.0);  // 0 = default
-  EXPECT_TRUE(has_message(m.warnings, "RWPNAL = 1.0 not implemented (weft's rigid walls are stonewalls); ignored (--allow-unsupported)"));
+  EXPECT_DOUBLE_EQ(m.control_contact.rwpnal, 1.0);
   EXPECT_FALSE(has_message(m.warnings, "USRSTR"));  // user contact storage: nothing to act on
   EXPECT_FALSE(has_message(m.warnings, "ISLCHK"));  // 1 is the default
   // ORIEN 0 is its default 1; ORIEN 2, ENMASS 1, XPENE 3 and a card 3 are not.

@@ -317,3 +317,13 @@ TEST(KeywordErrors, MissingCardIsReported) {
 }
 
 }  // namespace
+
+// RWPNAL (*CONTROL_CONTACT) turns LS-DYNA's rigid walls into penalty walls: without a wall it has
+// nothing to act on and is accepted (public ball-on-plate decks set it), with one it is refused.
+TEST(KeywordErrors, RwpnalIsRefusedOnlyWhereThereIsARigidWall) {
+  const std::string cc = "*CONTROL_CONTACT\n       0.1       1.0\n";
+  EXPECT_TRUE(validation_errors(kGood + cc).empty());
+  const std::string wall = "*RIGIDWALL_PLANAR\n         0\n       0.0       0.0      -1.0       0.0       0.0       1.0\n";
+  const auto e = validation_errors(kGood + cc + wall);
+  EXPECT_TRUE(has_message(e, "*CONTROL_CONTACT: RWPNAL = 1 not implemented with a *RIGIDWALL"));
+}

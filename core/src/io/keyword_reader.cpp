@@ -276,7 +276,7 @@ constexpr FieldDef kContactF[] = {{"PSTIFF", I, 10, RF}, {"IGNROFF", I, 10, RF},
                                   {"2DBINR", I, 10, RF}, {"SSFTYP", I, 10, RF},  {"SWTPR", I, 10, RF},
                                   {"TETFAC", R, 10, RF}, {"SHLOFF", R, 10, RF}};
 constexpr FieldDef kControlContact1[] = {
-    {"SLSFAC", R, 10, AP, 0.1}, {"RWPNAL", R, 10, RF, 0, "weft's rigid walls are stonewalls"},
+    {"SLSFAC", R, 10, AP, 0.1}, {"RWPNAL", R, 10, AP, 0, "penalty on rigid walls: no effect without a *RIGIDWALL (nothing to act on); with one, refused unless 0 (weft's rigid walls are stonewalls)"},
     {"ISLCHK", I, 10, OUT, 1, "LS-DYNA's initial-penetration report"},
     {"SHLTHK", I, 10, NE, 0, "weft's contact types (automatic, eroding, tied) always offset shells by t/2, as LS-DYNA's automatic types do"},
     {"PENOPT", I, 10, AP, 1},
@@ -2273,8 +2273,8 @@ void read_contact(Reader& r, const KeywordBlock& b, const Options& o) {
   r.m_.contacts.push_back(std::move(cd));
 }
 
-// What each field does is in its layout (kControlContact1/2): RWPNAL ORIEN ENMASS XPENE ECDT
-// TIEDPRJ are refused unless at their default; SHLTHK THKCHG SSTHK have nothing to change in
+// What each field does is in its layout (kControlContact1/2): ORIEN ENMASS XPENE ECDT TIEDPRJ
+// are refused unless at their default, RWPNAL where the model has a rigid wall (validate.cpp); SHLTHK THKCHG SSTHK have nothing to change in
 // weft's contact types, which always offset shells by t/2 and follow the current thickness.
 void read_control_contact(Reader& r, const KeywordBlock& b, const Options&) {
   Cursor cur(b);
@@ -2292,6 +2292,7 @@ void read_control_contact(Reader& r, const KeywordBlock& b, const Options&) {
     cc.thkchg = static_cast<int>(c.integer("THKCHG", 0));
     cc.orien = static_cast<int>(orien == 0 ? 1 : orien);
     cc.enmass = static_cast<int>(c.integer("ENMASS", 0));
+    cc.rwpnal = c.real("RWPNAL", 0.0);
     r.report(b, c, "");
     if (cc.slsfac < 0.0) r.error(b, l->number, "", "SLSFAC = " + Reader::written(c, "SLSFAC") + " must be > 0");
   }

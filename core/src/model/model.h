@@ -264,6 +264,7 @@ struct ControlContact {
   int orien = 1;        // automatic reorientation of segments (0 in the deck means 1)
   int enmass = 0;       // mass of eroded nodes: 0 removed, 1 kept (solids), 2 kept (all)
   double xpene = 4.0;   // max penetration as a multiple of the thickness (0 means 4)
+  double rwpnal = 0.0;  // rigid-wall penalty scale: acts only where rigid walls exist
   bool given = false;   // a *CONTROL_CONTACT was read
   SourceLoc loc;
 };

@@ -565,6 +565,12 @@ void validate_model(const Model& m, const Registry& reg, Diagnostics& d) {
     if (w.nsidex != 0) need_node_set(w.loc, ent, "NSIDEX", w.nsidex);
   }
 
+  // RWPNAL switches LS-DYNA's rigid walls to a penalty method; weft's walls are stonewalls, so
+  // it is refused where there is a wall for it to change (and has nothing to act on elsewhere).
+  if (m.control_contact.rwpnal != 0.0 && (!m.rigid_walls.empty() || !m.loads.walls.empty()))
+    rep.error("unsupported", m.control_contact.loc, "",
+              "RWPNAL = " + num(m.control_contact.rwpnal) +
+                  " not implemented with a *RIGIDWALL in the model (weft's rigid walls are stonewalls)");
   if (m.control_solid.psfail != 0 && !part_sets.count(m.control_solid.psfail))
     rep.error("reference", m.control_solid.loc, "",
               "PSFAIL = " + std::to_string(m.control_solid.psfail) + ": no *SET_PART " +
