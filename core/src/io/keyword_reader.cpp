@@ -10,6 +10,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "io/block_cursor.h"
 #include "io/card_reader.h"
 #include "io/keywords_rigid.h"
 #include "io/keywords_loads.h"
@@ -402,25 +403,6 @@ struct HandlerEntry {
 
 const std::vector<HandlerEntry>& handler_table();
 
-// Per-block line cursor. Row keywords (nodes, elements, set members) skip blank lines; inside
-// a group of cards a blank line is an all-default card, as in LS-DYNA. A new group starts only
-// while a non-blank line is left, so trailing blank lines never open an empty entity.
-struct Cursor {
-  const KeywordBlock& b;
-  size_t i = 0;
-  explicit Cursor(const KeywordBlock& blk) : b(blk) {}
-  bool done() const { return i >= b.lines.size(); }
-  bool rest_blank() const {
-    for (size_t k = i; k < b.lines.size(); ++k)
-      if (!b.lines[k].blank()) return false;
-    return true;
-  }
-  const DeckLine* next() { return i < b.lines.size() ? &b.lines[i++] : nullptr; }
-  const DeckLine* next_nonblank() {
-    while (i < b.lines.size() && b.lines[i].blank()) ++i;
-    return next();
-  }
-};
 
 // KeywordContext: what the handlers of other files (keywords_loads.cpp) use; the members of
 // the same names below implement it.

@@ -8,6 +8,8 @@
 #include <set>
 #include <unordered_map>
 
+#include "io/block_cursor.h"
+
 namespace weft {
 
 using namespace loads_layout;
@@ -28,24 +30,8 @@ std::string written(FieldCard& c, const char* f) {
   return c.blank(f) ? std::string("blank") : std::string(c.raw(c.index(f)));
 }
 
-// Lines of a block in order; rows skip blank lines, cards of a group take them as defaults.
-struct Lines {
-  const KeywordBlock& b;
-  size_t i = 0;
-  explicit Lines(const KeywordBlock& blk) : b(blk) {}
-  bool rest_blank() const {
-    for (size_t k = i; k < b.lines.size(); ++k)
-      if (!b.lines[k].blank()) return false;
-    return true;
-  }
-  const DeckLine* next() { return i < b.lines.size() ? &b.lines[i++] : nullptr; }
-  const DeckLine* next_nonblank() {
-    while (i < b.lines.size() && b.lines[i].blank()) ++i;
-    return next();
-  }
-};
 
-std::string title_of(Lines& ls, const KeywordOptions& o) {
+std::string title_of(Cursor& ls, const KeywordOptions& o) {
   if (!has_opt(o, "TITLE")) return {};
   const DeckLine* l = ls.next();
   if (!l) return {};
@@ -59,7 +45,7 @@ std::string entity(int64_t id, const std::string& title = {}) {
 }
 
 // Card 1 of a set: the SID (> 0) and SOLVER (MECH only). Returns 0 on error (said).
-int64_t set_head(KeywordContext& r, const KeywordBlock& b, Lines& ls, const KeywordOptions& o,
+int64_t set_head(KeywordContext& r, const KeywordBlock& b, Cursor& ls, const KeywordOptions& o,
                  SetKind kind, std::string& ent, SourceLoc& at) {
   const std::string title = title_of(ls, o);
   const DeckLine* l = ls.next();
@@ -85,7 +71,7 @@ int64_t set_head(KeywordContext& r, const KeywordBlock& b, Lines& ls, const Keyw
 }
 
 void read_ranges(KeywordContext& r, const KeywordBlock& b, const KeywordOptions& o, SetKind kind) {
-  Lines ls(b);
+  Cursor ls(b);
   GeneratedSet s;
   s.kind = kind;
   s.how = GeneratedSet::How::ranges;
@@ -111,7 +97,7 @@ void read_ranges(KeywordContext& r, const KeywordBlock& b, const KeywordOptions&
 }
 
 void read_general(KeywordContext& r, const KeywordBlock& b, const KeywordOptions& o, SetKind kind) {
-  Lines ls(b);
+  Cursor ls(b);
   GeneratedSet s;
   s.kind = kind;
   s.how = GeneratedSet::How::general;
@@ -151,7 +137,7 @@ void read_general(KeywordContext& r, const KeywordBlock& b, const KeywordOptions
 }
 
 void read_add(KeywordContext& r, const KeywordBlock& b, const KeywordOptions& o, SetKind kind) {
-  Lines ls(b);
+  Cursor ls(b);
   GeneratedSet s;
   s.kind = kind;
   s.how = GeneratedSet::How::add;
@@ -173,7 +159,7 @@ void read_add(KeywordContext& r, const KeywordBlock& b, const KeywordOptions& o,
 }
 
 void read_element_list(KeywordContext& r, const KeywordBlock& b, const KeywordOptions& o, SetKind kind) {
-  Lines ls(b);
+  Cursor ls(b);
   ElementSet s;
   std::string ent;
   s.id = set_head(r, b, ls, o, kind, ent, s.loc);
@@ -230,7 +216,7 @@ const char* set_keyword(SetKind k) {
 // ---- definitions ----
 
 void read_define_box(KeywordContext& r, const KeywordBlock& b, const KeywordOptions& o) {
-  Lines ls(b);
+  Cursor ls(b);
   while (!ls.rest_blank()) {
     const std::string title = title_of(ls, o);
     const DeckLine* l = ls.next_nonblank();
@@ -271,7 +257,7 @@ void add_coordinate_system(KeywordContext& r, const KeywordBlock& b, int line, C
 }  // namespace
 
 void read_define_coordinate_nodes(KeywordContext& r, const KeywordBlock& b, const KeywordOptions& o) {
-  Lines ls(b);
+  Cursor ls(b);
   while (!ls.rest_blank()) {
     title_of(ls, o);
     const DeckLine* l = ls.next_nonblank();
@@ -291,7 +277,7 @@ void read_define_coordinate_nodes(KeywordContext& r, const KeywordBlock& b, cons
 }
 
 void read_define_coordinate_vector(KeywordContext& r, const KeywordBlock& b, const KeywordOptions& o) {
-  Lines ls(b);
+  Cursor ls(b);
   while (!ls.rest_blank()) {
     title_of(ls, o);
     const DeckLine* l = ls.next_nonblank();
@@ -311,7 +297,7 @@ void read_define_coordinate_vector(KeywordContext& r, const KeywordBlock& b, con
 }
 
 void read_define_coordinate_system(KeywordContext& r, const KeywordBlock& b, const KeywordOptions& o) {
-  Lines ls(b);
+  Cursor ls(b);
   while (!ls.rest_blank()) {
     title_of(ls, o);
     const DeckLine* l = ls.next_nonblank();
@@ -365,7 +351,7 @@ void read_load_node(KeywordContext& r, const KeywordBlock& b, const KeywordOptio
     r.unsupported(b, b.line, "", "needs exactly one of _POINT and _SET");
     return;
   }
-  Lines ls(b);
+  Cursor ls(b);
   while (const DeckLine* l = ls.next_nonblank()) {
     FieldCard c = r.card(b, *l, kLoadNode);
     NodalLoad ld;
@@ -391,7 +377,7 @@ void read_load_node(KeywordContext& r, const KeywordBlock& b, const KeywordOptio
 }
 
 void read_load_segment(KeywordContext& r, const KeywordBlock& b, const KeywordOptions&) {
-  Lines ls(b);
+  Cursor ls(b);
   while (const DeckLine* l = ls.next_nonblank()) {
     FieldCard c = r.card(b, *l, kLoadSegment);
     PressureLoad p;
@@ -413,7 +399,7 @@ void read_load_segment(KeywordContext& r, const KeywordBlock& b, const KeywordOp
 }
 
 void read_load_segment_set(KeywordContext& r, const KeywordBlock& b, const KeywordOptions&) {
-  Lines ls(b);
+  Cursor ls(b);
   while (const DeckLine* l = ls.next_nonblank()) {
     FieldCard c = r.card(b, *l, kLoadSegmentSet);
     PressureLoad p;
@@ -440,7 +426,7 @@ void read_load_shell(KeywordContext& r, const KeywordBlock& b, const KeywordOpti
     r.unsupported(b, b.line, "", "needs exactly one of _ELEMENT and _SET");
     return;
   }
-  Lines ls(b);
+  Cursor ls(b);
   while (const DeckLine* l = ls.next_nonblank()) {
     FieldCard c = r.card(b, *l, kLoadShell);
     PressureLoad p;
@@ -464,7 +450,7 @@ void read_element_mass(KeywordContext& r, const KeywordBlock& b, const KeywordOp
     r.unsupported(b, b.line, "", "options other than _NODE_SET not implemented");
     return;
   }
-  Lines ls(b);
+  Cursor ls(b);
   while (const DeckLine* l = ls.next_nonblank()) {
     FieldCard c = r.card(b, *l, kElementMass);
     LumpedMass lm;
@@ -485,7 +471,7 @@ void read_element_mass(KeywordContext& r, const KeywordBlock& b, const KeywordOp
 }
 
 void read_initial_velocity_node(KeywordContext& r, const KeywordBlock& b, const KeywordOptions&) {
-  Lines ls(b);
+  Cursor ls(b);
   while (const DeckLine* l = ls.next_nonblank()) {
     FieldCard c = r.card(b, *l, kInitVelNode);
     InitialVelocity iv;
@@ -516,7 +502,7 @@ void read_rigidwall_geometric(KeywordContext& r, const KeywordBlock& b, const Ke
     r.unsupported(b, b.line, "", "needs one of _FLAT, _PRISM, _CYLINDER, _SPHERE");
     return;
   }
-  Lines ls(b);
+  Cursor ls(b);
   while (!ls.rest_blank()) {
     GeometricWall w;
     w.shape = shape;
