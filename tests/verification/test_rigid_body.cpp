@@ -297,6 +297,32 @@ TEST(RigidBody, extra_nodes_join_the_body) {
   EXPECT_NEAR(s.x()[3 * i + 1], 0.25 * std::sin(th), 1e-12);
 }
 
+// IFLAG 0 (LS-DYNA's default) leaves the extra nodes out of the body's mass properties; weft
+// always adds them (IFLAG 1), so an extra node that carries mass is refused unless IFLAG = 1.
+TEST(RigidBody, extra_node_with_mass_needs_iflag_1) {
+  for (int iflag : {0, 1}) {
+    DeckBuilder d = rigid_block(0.01, 1e-4);
+    d.line("*NODE").line("500,0.25,0,0");
+    d.line("*ELEMENT_MASS").line("900,500,2.0");
+    d.fmt("*CONSTRAINED_EXTRA_NODES_NODE\n1,500,%d", iflag);
+    weft::Model model = read(d);
+    if (iflag == 0) {
+      try {
+        weft::Solver s(model, plugins(), quiet_run());
+        ADD_FAILURE() << "IFLAG 0 with a massive extra node was accepted";
+      } catch (const weft::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("IFLAG = 0"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("node 500"), std::string::npos) << e.what();
+      }
+    } else {
+      weft::Solver s(model, plugins(), quiet_run());
+      double mass = 0.0;
+      lumped_inertia(mass);
+      EXPECT_NEAR(s.rigid_bodies()[0].mass, mass + 2.0, 1e-9 * mass);
+    }
+  }
+}
+
 // A spinning rigid block (4x4x2 hexahedra, *MAT_RIGID, E and PR for the contact stiffness)
 // hits a free aluminium shell plate off-centre through penalty contact. No external force acts:
 // the plate's nodal momentum plus the body's M V stays the initial momentum to round-off.

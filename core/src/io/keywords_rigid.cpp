@@ -36,12 +36,12 @@ constexpr FieldDef kNRB[] = {
     {"RRFLAG", I, 10, RF, 0, "no rotation release"}};
 constexpr FieldDef kENN[] = {
     {"PID", I, 10, AP, 0, "a part of *MAT_RIGID"}, {"NID", I, 10},
-    {"IFLAG", I, 10, NE, 0,
-     "weft always adds the extra nodes' masses to the body's mass, centre and inertia (as IFLAG 1), "
-     "so that momentum stays exact"}};
+    {"IFLAG", I, 10, AP, 0,
+     "weft adds the extra nodes' masses to the body's mass, centre and inertia (IFLAG 1, so that "
+     "momentum stays exact); IFLAG 0 (no update) is refused where an extra node carries mass"}};
 constexpr FieldDef kENS[] = {
     {"PID", I, 10, AP, 0, "a part of *MAT_RIGID"}, {"NSID", I, 10},
-    {"IFLAG", I, 10, NE, 0, "as for _NODE: the masses are always added"}};
+    {"IFLAG", I, 10, AP, 0, "as for _NODE"}};
 
 std::string num(double v) {
   char b[32];
@@ -115,10 +115,13 @@ void read_constrained_extra_nodes(RigidKeywordSink& s, bool set) {
     e.pid = f.integer("PID", 0);
     e.is_set = set;
     e.target = f.integer(set ? "NSID" : "NID", 0);
+    e.iflag = static_cast<int>(f.integer("IFLAG", 0));
     e.loc = s.loc(l->number);
     const std::string ent = std::to_string(e.pid);
     s.report(f, ent);
     if (e.pid <= 0) s.error(l->number, ent, "PID = " + std::to_string(e.pid) + ": an id > 0 is required");
+    if (e.iflag != 0 && e.iflag != 1)
+      s.error(l->number, ent, "IFLAG = " + std::to_string(e.iflag) + " not in {0, 1}");
     if (e.target <= 0)
       s.error(l->number, ent, std::string(set ? "NSID" : "NID") + " = " + std::to_string(e.target) +
                                   ": an id > 0 is required");

@@ -111,6 +111,7 @@ void RigidBodies::setup(const Model& model, const std::vector<RigidPartSource>& 
       continue;
     }
     std::vector<int32_t>& dst = bodies_[it->second].nodes;
+    const size_t first = dst.size();
     if (e.is_set) {
       set_nodes(e.target, at, ent, dst);
     } else if (auto jt = node_of.find(e.target); jt == node_of.end()) {
@@ -118,6 +119,21 @@ void RigidBodies::setup(const Model& model, const std::vector<RigidPartSource>& 
     } else {
       dst.push_back(jt->second);
     }
+    // IFLAG 0 (LS-DYNA's default) leaves the body's mass properties without the extra nodes;
+    // weft always adds them (IFLAG 1), which differs wherever an extra node carries mass.
+    if (e.iflag == 0)
+      for (size_t k = first; k < dst.size(); ++k)
+        if (m[dst[k]] > 0.0) {
+          int64_t nid = 0;  // the error path only: look the node's id up
+          for (const auto& [id, idx] : node_of)
+            if (idx == dst[k]) nid = id;
+          char mass[32];
+          std::snprintf(mass, sizeof mass, "%g", m[dst[k]]);
+          d.error(at, ent, "IFLAG = 0 (mass properties not updated for the extra nodes) not implemented "
+                           "where an extra node carries mass (node " + std::to_string(nid) + ", mass " +
+                           mass + "): set IFLAG = 1, weft adds their masses to the body");
+          break;
+        }
   }
   for (const auto& nb : model.rigid.nodal) {
     const SourceLoc at = to_loc(nb.loc);

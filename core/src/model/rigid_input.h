@@ -41,6 +41,7 @@ struct ExtraNodes {
   int64_t pid = 0;
   bool is_set = false;  // _SET: target is a node set id; _NODE: a node id
   int64_t target = 0;
+  int iflag = 0;  // 1: the nodes' masses join the body's mass properties (the only form weft runs)
   RigidLoc loc;
 };
 
