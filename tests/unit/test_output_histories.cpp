@@ -133,8 +133,6 @@ TEST(OutputHistories, EloutStressAndPlasticStrainOfPulledBarsMatchClosedForm) {
 TEST(OutputHistories, SleoutTotalIsGlstatSlidingEnergyAndSidesSumToIt) {
   const std::string out = work_dir("block");
   ASSERT_EQ(weft_run(kData + "block_sleout.k", out), 0) << slurp(out + ".log");
-  // *CONTACT_SURFACE_TO_SURFACE runs as the automatic type and says so.
-  EXPECT_NE(slurp(out + ".log").find("run as the automatic type"), std::string::npos);
   const Csv gl = read_csv(out + "/glstat.csv");
   const Csv sl = read_csv(out + "/sleout.csv");
   ASSERT_EQ(gl.rows.size(), sl.rows.size());
@@ -227,9 +225,10 @@ TEST(OutputHistories, KeywordsReadRefusedAndWarned) {
   EXPECT_EQ(pc.parts[0].id, 1);
 }
 
-// The contact keywords added for field decks: read and validated against the real plugin;
-// the non-automatic ones say that they run as the automatic type.
-TEST(OutputHistories, NewContactKeywordsReadValidateAndWarn) {
+// The contact keywords added for field decks: read and validated against the real plugin. The
+// non-automatic ones (one-sided by segment orientation in LS-DYNA) are refused, naming the
+// keyword; --allow-unsupported runs them as the automatic type and says so.
+TEST(OutputHistories, NewContactKeywordsReadValidateOrRefuse) {
   const std::string model =
       "*KEYWORD\n*CONTROL_TERMINATION\n1.0\n*PART\na\n1,1,1\n*PART\nb\n2,1,1\n"
       "*SECTION_SOLID\n1,1\n*MAT_ELASTIC\n1,7850.0,2.1e11,0.3\n*NODE\n";
@@ -251,6 +250,16 @@ TEST(OutputHistories, NewContactKeywordsReadValidateAndWarn) {
     deck += "*END\n";
     weft::ReadOptions o;
     o.validate = true;
+    if (c.warned) {
+      try {
+        read(deck, o);
+        ADD_FAILURE() << c.kw << " was accepted";
+      } catch (const weft::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(std::string(c.kw) + ": one-sided search by segment orientation not implemented"),
+                  std::string::npos) << e.what();
+      }
+      o.allow_unsupported = true;
+    }
     const weft::Model m = read(deck, o);
     ASSERT_EQ(m.contacts.size(), 1u) << c.kw;
     EXPECT_EQ(m.contacts[0].keyword, c.kw);
@@ -258,14 +267,8 @@ TEST(OutputHistories, NewContactKeywordsReadValidateAndWarn) {
     EXPECT_EQ(m.contacts[0].single_surface, c.single) << c.kw;
     EXPECT_EQ(m.contacts[0].nodes_to_surface, c.nodes_to_surface) << c.kw;
     bool warned = false;
-    for (const auto& w : m.warnings) warned = warned || w.find("run as the automatic type") != std::string::npos;
+    for (const auto& w : m.warnings) warned = warned || w.find("runs it as the automatic type") != std::string::npos;
     EXPECT_EQ(warned, c.warned) << c.kw;
-    // --strict makes the warning an error, so a deck that relies on one-sidedness can be caught.
-    if (c.warned) {
-      weft::ReadOptions strict = o;
-      strict.strict = true;
-      EXPECT_THROW(read(deck, strict), weft::InputError) << c.kw;
-    }
   }
 }
 

@@ -2080,9 +2080,9 @@ void read_contact(Reader& r, const KeywordBlock& b, const Options& o) {
   r.kw_ = kw;
   if (kw == "*CONTACT_SURFACE_TO_SURFACE" || kw == "*CONTACT_NODES_TO_SURFACE" ||
       kw == "*CONTACT_SINGLE_SURFACE")
-    r.warning(b, b.line, "", "run as the automatic type (*CONTACT_AUTOMATIC_" + kw.substr(9) +
-                                 "): two-sided segments, shells at +-t/2; LS-DYNA's " + kw +
-                                 " is one-sided by segment orientation");
+    r.unsupported(b, b.line, "", "one-sided search by segment orientation not implemented (--allow-unsupported "
+                                 "runs it as the automatic type *CONTACT_AUTOMATIC_" + kw.substr(9) +
+                                 ": two-sided segments, shells at +-t/2)");
 
   ContactDef cd;
   cd.keyword = kw;
@@ -2558,14 +2558,15 @@ const std::vector<HandlerEntry>& handler_table() {
        "as above, one way (nodes of SURFA on segments of SURFB); card 4 after card 3",
        {{"card 4", kContactEroding}}},
       // LS-DYNA's non-automatic types search one side of each segment (its orientation) and
-      // ignore shell thickness unless told; weft runs them as the automatic types (two-sided,
-      // shells at +-t/2) and warns, since a deck that relied on one-sidedness differs.
+      // ignore shell thickness unless told; weft has no one-sided search, so they are refused
+      // (a deck that relied on one-sidedness would run as something else); --allow-unsupported
+      // runs them as the automatic types (two-sided, shells at +-t/2) with a warning.
       {"*CONTACT_SURFACE_TO_SURFACE", {"ID", "TITLE", "MPP"}, read_contact, kRead,
-       "run as *CONTACT_AUTOMATIC_SURFACE_TO_SURFACE (two-sided, shells at +-t/2), a warning"},
+       "refused: one-sided (segment orientation) search not implemented; --allow-unsupported runs it as *CONTACT_AUTOMATIC_SURFACE_TO_SURFACE"},
       {"*CONTACT_NODES_TO_SURFACE", {"ID", "TITLE", "MPP"}, read_contact, kRead,
-       "run as *CONTACT_AUTOMATIC_NODES_TO_SURFACE (two-sided, shells at +-t/2), a warning"},
+       "refused: one-sided (segment orientation) search not implemented; --allow-unsupported runs it as *CONTACT_AUTOMATIC_NODES_TO_SURFACE"},
       {"*CONTACT_SINGLE_SURFACE", {"ID", "TITLE", "MPP"}, read_contact, kRead,
-       "run as *CONTACT_AUTOMATIC_SINGLE_SURFACE (two-sided, shells at +-t/2), a warning"},
+       "refused: one-sided (segment orientation) search not implemented; --allow-unsupported runs it as *CONTACT_AUTOMATIC_SINGLE_SURFACE"},
       {"*CONTACT_TIED_SHELL_EDGE_TO_SURFACE", {"OFFSET", "ID", "TITLE", "MPP"}, read_contact, kRead,
        "tied nodes (core), cards as *CONTACT_AUTOMATIC_SURFACE_TO_SURFACE"},
       {"*CONTACT_TIED_NODES_TO_SURFACE", {"OFFSET", "ID", "TITLE", "MPP"}, read_contact, kRead,
