@@ -20,6 +20,7 @@
 #include <string>
 
 #include "deck_builder.h"
+#include "rigid_block_deck.h"
 #include "io/keyword_reader.h"
 #include "model/input_error.h"
 #include "time/run_state.h"
@@ -28,53 +29,9 @@
 using weft::testing::DeckBuilder;
 using weft::testing::plugins;
 using weft::testing::quiet_run;
+using namespace weft::testing::rigid_block;
 
 namespace {
-
-constexpr double kLx = 0.3, kLy = 0.2, kLz = 0.1;  // block edges [m]
-constexpr int kNx = 3, kNy = 2, kNz = 1;
-constexpr double kRho = 7800.0;
-
-// A rigid steel block centred at the origin (principal axes = global axes), part 1, MID 1.
-DeckBuilder rigid_block(double endtim, double dt, const std::string& mat_card2 = "",
-                        const std::string& mat_card3 = "") {
-  DeckBuilder d;
-  d.line("*KEYWORD");
-  // %g: a 17-digit ENDTIM (0.2 prints as 0.20000000000000001) runs into the 10-wide ENDCYC
-  // field of this fixed-format line and ended such runs after 1-3 cycles.
-  d.fmt("*CONTROL_TERMINATION\n%g", endtim);
-  d.fmt("*CONTROL_TIMESTEP\n%.17g,0.9", dt);
-  d.line("*PART").line("block").line("1,1,1");
-  d.line("*SECTION_SOLID").line("1,1");
-  d.line("*MAT_RIGID").fmt("1,%g,2e11,0.3", kRho);
-  if (!mat_card2.empty()) d.line(mat_card2);
-  if (!mat_card3.empty()) d.line(mat_card3);
-  d.brick(kNx, kNy, kNz, kLx, kLy, kLz, 1, 1, 1, -kLx / 2, -kLy / 2, -kLz / 2);
-  return d;
-}
-
-weft::Model read(const DeckBuilder& d, const std::string& name = "rigid.k") {
-  return weft::read_deck_text(d.text() + "*END\n", name, *plugins());
-}
-
-// Lumped-mass inertia of the block about its centre: point masses (element mass / 8) at the
-// nodes, computed here independently of the core.
-Eigen::Matrix3d lumped_inertia(double& mass) {
-  const double me = kRho * (kLx / kNx) * (kLy / kNy) * (kLz / kNz);
-  Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
-  mass = 0.0;
-  for (int k = 0; k < kNz; ++k)
-    for (int j = 0; j < kNy; ++j)
-      for (int i = 0; i < kNx; ++i)
-        for (int c = 0; c < 8; ++c) {
-          const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
-          const Eigen::Vector3d r(-kLx / 2 + kLx * (i + di) / kNx, -kLy / 2 + kLy * (j + dj) / kNy,
-                                  -kLz / 2 + kLz * (k + dk) / kNz);
-          J += me / 8 * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
-          mass += me / 8;
-        }
-  return J;
-}
 
 Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
@@ -90,7 +47,7 @@ double node_distance(const weft::Solver& s, int64_t a, int64_t b) {
 
 TEST(RigidBody, free_tumbling_conserves_angular_momentum_and_energy) {
   const double w = 100.0, h = 1e-4;  // h w = 0.01; 8 revolutions in 0.5 s
-  DeckBuilder d = rigid_block(0.5, h);
+  DeckBuilder d = block(0.5, h);
   // Spin about the (1, 2, 3) axis through the centre: not a principal axis, the body tumbles.
   d.fmt("*INITIAL_VELOCITY_GENERATION\n1,2,%g,0.5,0,0\n0,0,0,1,2,3", w);
   weft::Model model = read(d);
@@ -98,7 +55,7 @@ TEST(RigidBody, free_tumbling_conserves_angular_momentum_and_energy) {
   auto b0 = s.rigid_bodies();
   ASSERT_EQ(b0.size(), 1u);
   double mass = 0.0;
-  const Eigen::Matrix3d J = lumped_inertia(mass);
+  const Eigen::Matrix3d J = lumped_inertia(&mass);
   EXPECT_NEAR(b0[0].mass, mass, 1e-12 * mass);
   for (int k = 0; k < 9; ++k) EXPECT_NEAR(b0[0].inertia[k], J(k / 3, k % 3), 1e-12 * J.norm());
   const Eigen::Vector3d om0 = w * Eigen::Vector3d(1, 2, 3).normalized();
@@ -140,7 +97,7 @@ TEST(RigidBody, free_tumbling_conserves_angular_momentum_and_energy) {
 
 TEST(RigidBody, principal_axis_rotation_is_the_exact_discrete_solution) {
   const double w = 50.0, h = 2e-4;  // h w = 0.01
-  DeckBuilder d = rigid_block(0.2, h);
+  DeckBuilder d = block(0.2, h);
   d.fmt("*INITIAL_VELOCITY_GENERATION\n1,2,%g,0,0,0\n0,0,0,0,0,1", w);
   weft::Model model = read(d);
   weft::Solver s(model, plugins(), quiet_run());
@@ -156,13 +113,13 @@ TEST(RigidBody, principal_axis_rotation_is_the_exact_discrete_solution) {
   EXPECT_LT(std::abs(wrap(ang - exact)), exact * (h * w) * (h * w) / 12.0 * 1.01 + 1e-10);
   EXPECT_NEAR(s.x()[3 * i + 2], kLz / 2, 1e-14);  // stays in its plane
   double mass = 0.0;
-  const Eigen::Matrix3d J = lumped_inertia(mass);
+  const Eigen::Matrix3d J = lumped_inertia(&mass);
   EXPECT_NEAR(s.energies().kinetic, 0.5 * J(2, 2) * w * w, 1e-12 * J(2, 2) * w * w);
 }
 
 TEST(RigidBody, constant_force_gives_exact_uniform_acceleration) {
   const double g = 9.81, h = 1e-3;
-  DeckBuilder d = rigid_block(0.3, h);
+  DeckBuilder d = block(0.3, h);
   d.line("*DEFINE_CURVE\n9\n0,1\n100,1");
   d.fmt("*LOAD_BODY_Z\n9,%g", g);
   d.line("*INITIAL_VELOCITY_GENERATION\n1,2,0,2,0,0\n0,0,0,0,0,0");
@@ -190,7 +147,7 @@ TEST(RigidBody, constant_force_gives_exact_uniform_acceleration) {
 TEST(RigidBody, con1_con2_hold_translation_and_rotation) {
   const double g = 9.81, w = 30.0, h = 2e-4;
   // CMO = 1, CON1 = 3 (z fixed), CON2 = 4 (rotations about x and y fixed).
-  DeckBuilder d = rigid_block(0.1, h, "1,3,4");
+  DeckBuilder d = block(0.1, h, "1,3,4");
   d.line("*DEFINE_CURVE\n9\n0,1\n100,1");
   d.fmt("*LOAD_BODY_Z\n9,%g", g);
   d.fmt("*INITIAL_VELOCITY_GENERATION\n1,2,%g,1,0,3\n0,0,0,1,1,1", w);
@@ -283,7 +240,7 @@ TEST(RigidBody, nodal_rigid_body_spins_as_one_body) {
 }
 
 TEST(RigidBody, extra_nodes_join_the_body) {
-  DeckBuilder d = rigid_block(0.01, 1e-4);
+  DeckBuilder d = block(0.01, 1e-4);
   // A free node 0.1 m beyond the block's +x face, made part of the rigid body.
   d.line("*NODE").line("500,0.25,0,0");
   d.line("*CONSTRAINED_EXTRA_NODES_NODE").line("1,500");
@@ -303,7 +260,7 @@ TEST(RigidBody, extra_nodes_join_the_body) {
 // always adds them (IFLAG 1), so an extra node that carries mass is refused unless IFLAG = 1.
 TEST(RigidBody, extra_node_with_mass_needs_iflag_1) {
   for (int iflag : {0, 1}) {
-    DeckBuilder d = rigid_block(0.01, 1e-4);
+    DeckBuilder d = block(0.01, 1e-4);
     d.line("*NODE").line("500,0.25,0,0");
     d.line("*ELEMENT_MASS").line("900,500,2.0");
     d.fmt("*CONSTRAINED_EXTRA_NODES_NODE\n1,500,%d", iflag);
@@ -319,7 +276,7 @@ TEST(RigidBody, extra_node_with_mass_needs_iflag_1) {
     } else {
       weft::Solver s(model, plugins(), quiet_run());
       double mass = 0.0;
-      lumped_inertia(mass);
+      lumped_inertia(&mass);
       EXPECT_NEAR(s.rigid_bodies()[0].mass, mass + 2.0, 1e-9 * mass);
     }
   }
@@ -376,7 +333,7 @@ TEST(RigidBody, rigid_block_hits_plate_momentum_exact_energy_balanced) {
 }
 
 TEST(RigidBody, non_rigid_initial_velocity_is_refused) {
-  DeckBuilder d = rigid_block(0.01, 1e-4);
+  DeckBuilder d = block(0.01, 1e-4);
   d.node_set(3, {1, 2});
   d.line("*INITIAL_VELOCITY").line("3").line("5,0,0");
   weft::Model model = read(d, "nonrigid.k");
@@ -498,7 +455,7 @@ TEST(RigidBody, restart_with_rigid_body_is_bitwise_the_uninterrupted_run) {
 }
 
 TEST(RigidBody, spc_on_rigid_node_is_refused) {
-  DeckBuilder d = rigid_block(0.01, 1e-4);
+  DeckBuilder d = block(0.01, 1e-4);
   d.line("*BOUNDARY_SPC_NODE").line("1,0,1,1,1");
   weft::Model model = read(d);
   EXPECT_THROW(weft::Solver(model, plugins(), quiet_run()), weft::InputError);
@@ -507,7 +464,7 @@ TEST(RigidBody, spc_on_rigid_node_is_refused) {
 // A geometric stonewall over all nodes (NSID 0) would kick the rigid nodes' velocities, which the
 // body's step then overwrites: the wall would be silently ignored, so it is refused.
 TEST(RigidBody, geometric_wall_on_rigid_nodes_is_refused) {
-  DeckBuilder d = rigid_block(0.01, 1e-4);
+  DeckBuilder d = block(0.01, 1e-4);
   d.line("*RIGIDWALL_GEOMETRIC_FLAT").line("0,0,0").line("0,0,-0.2,0,0,1,0").line("1,0,0,1,1");
   weft::Model model = read(d);
   try {
@@ -539,7 +496,7 @@ TEST(RigidBody, keyword_errors_name_file_line_keyword_field) {
       {"0,0,0", "0,0,0,0,0,2", "", "V3", "V3 = 2 not implemented", 14},
   };
   for (const auto& c : cases) {
-    DeckBuilder d = rigid_block(0.01, 1e-4, c.card2, c.card3);
+    DeckBuilder d = block(0.01, 1e-4, c.card2, c.card3);
     try {
       weft::ReadOptions ro;
       ro.validate = true;
@@ -704,7 +661,7 @@ TEST(RigidBody, part_inertia_of_deformable_part_is_refused) {
 // another order (another axis would be free), or if the held components leak back.
 TEST(RigidBody, cmo_minus_1_frees_one_local_axis_only) {
   const double g = 9.81, h = 1e-3;
-  DeckBuilder d = rigid_block(0.3, h, "-1,7,101111");
+  DeckBuilder d = block(0.3, h, "-1,7,101111");
   d.line("*DEFINE_COORDINATE_VECTOR").line("7,1,1,1,-1,1,0");
   d.line("*DEFINE_CURVE\n9\n0,1\n100,1");
   d.fmt("*LOAD_BODY_Z\n9,%g", g);
@@ -756,7 +713,7 @@ TEST(RigidBody, cmo_minus_1_frees_one_local_axis_only) {
 // Fails if the rotation is held in global axes (omega would be along global z).
 TEST(RigidBody, cmo_minus_1_spins_about_the_local_axis) {
   const double h = 1e-4, w = 30.0;
-  DeckBuilder d = rigid_block(0.05, h, "-1,7,111110");
+  DeckBuilder d = block(0.05, h, "-1,7,111110");
   d.line("*DEFINE_COORDINATE_VECTOR").line("7,1,1,1,-1,1,0");
   d.fmt("*INITIAL_VELOCITY_GENERATION\n1,2,%g,1,2,3\n0,0,0,1,2,3", w);
   weft::Model model = read(d);
@@ -785,7 +742,7 @@ TEST(RigidBody, cmo_1_codes_hold_the_global_axes_they_name) {
   for (int code = 0; code < 8; ++code) {
     for (int which = 0; which < 2; ++which) {
       const int con1 = which == 0 ? code : 0, con2 = which == 1 ? code : 0;
-      DeckBuilder d = rigid_block(0.02, 1e-4, "1," + std::to_string(con1) + "," + std::to_string(con2));
+      DeckBuilder d = block(0.02, 1e-4, "1," + std::to_string(con1) + "," + std::to_string(con2));
       d.line("*DEFINE_CURVE\n9\n0,1\n100,1");
       d.line("*LOAD_BODY_X\n9,3").line("*LOAD_BODY_Y\n9,-5").line("*LOAD_BODY_Z\n9,7");
       d.line("*INITIAL_VELOCITY_GENERATION\n1,2,20,1,2,3\n0,0,0,1,2,3");
@@ -852,7 +809,7 @@ void mass_props(const std::vector<PointMass>& p, double& M, Eigen::Vector3d& c, 
 // Block A (part 1, rigid_block) and block B (part 2: 2x1x1 hexahedra, 0.2 x 0.1 x 0.1 m, apart
 // from A) with *MAT_RIGID 2.
 DeckBuilder two_blocks(double endtim, double dt, const std::string& merge) {
-  DeckBuilder d = rigid_block(endtim, dt);
+  DeckBuilder d = block(endtim, dt);
   d.line("*PART").line("block B").line("2,1,2");
   d.fmt("*MAT_RIGID\n2,%g,2e11,0.3", kRho);
   d.brick(2, 1, 1, 0.2, 0.1, 0.1, 2, 101, 101, 0.25, 0.05, 0.02);
@@ -1025,8 +982,6 @@ DeckBuilder block_with_bar(double endtim) {
   return d;
 }
 
-double ramp(double t, double t1, double v1) { return t < t1 ? v1 * t / t1 : v1; }
-
 }  // namespace
 
 // *BOUNDARY_PRESCRIBED_MOTION_RIGID_ID, VAD 0: the block's x velocity follows SF x curve (a
@@ -1086,7 +1041,7 @@ TEST(RigidBody, prescribed_motion_rigid_velocity_follows_curve_energy_balanced) 
 // balances to round-off. Fails if either is read as a velocity or the offsets are wrong.
 TEST(RigidBody, prescribed_motion_rigid_displacement_and_acceleration) {
   const double h = 1e-4;
-  DeckBuilder d = rigid_block(0.05, h);
+  DeckBuilder d = block(0.05, h);
   d.line("*DEFINE_CURVE\n7\n0,0\n0.02,0.01\n0.05,-0.02");
   d.line("*DEFINE_CURVE\n8\n0,3\n1,3");
   d.line("*BOUNDARY_PRESCRIBED_MOTION_RIGID").line("1,2,2,7,2.0").line("1,3,1,8,-1.5");

@@ -30,34 +30,6 @@ using weft::testing::plugins;
 using weft::testing::quiet_run;
 using namespace weft::testing::rigid_block;
 
-namespace {
-
-// Lumped-mass inertia of the block about its centre (point masses element mass / 8 at the
-// nodes), computed here independently of the core.
-Eigen::Matrix3d lumped_inertia() {
-  const double me = kRho * (kLx / kNx) * (kLy / kNy) * (kLz / kNz);
-  Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
-  for (int k = 0; k < kNz; ++k)
-    for (int j = 0; j < kNy; ++j)
-      for (int i = 0; i < kNx; ++i)
-        for (int c = 0; c < 8; ++c) {
-          const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
-          const Eigen::Vector3d r(-kLx / 2 + kLx * (i + di) / kNx, -kLy / 2 + kLy * (j + dj) / kNy,
-                                  -kLz / 2 + kLz * (k + dk) / kNz);
-          J += me / 8 * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
-        }
-  return J;
-}
-
-// Ramp 0 -> w1 over [0, t1], then constant.
-double ramp(double t, double t1, double w1) { return t < t1 ? w1 * t / t1 : w1; }
-// Its integral.
-double ramp_integral(double t, double t1, double w1) {
-  return t < t1 ? 0.5 * w1 * t * t / t1 : 0.5 * w1 * t1 + w1 * (t - t1);
-}
-
-}  // namespace
-
 // VAD 0 about z: spun up by a ramp (curve 0 -> 4 rad/s over 0.02 s, SF 2.5: 10 rad/s), then
 // held at 10 rad/s. Every half step omega = (0, 0, SF f(t^{n+1/2})); the angle of the body
 // (from its rotation matrix, which carries the nodes) is SF x the curve's integral; at the end

@@ -45,12 +45,6 @@ std::string refusal(const DeckBuilder& d, const std::string& name) {
   return "";
 }
 
-// Ramp 0 -> w1 over [0, t1], then constant, and its integral.
-double ramp(double t, double t1, double w1) { return t < t1 ? w1 * t / t1 : w1; }
-double ramp_integral(double t, double t1, double w1) {
-  return t < t1 ? 0.5 * w1 * t * t / t1 : 0.5 * w1 * t1 + w1 * (t - t1);
-}
-
 }  // namespace
 
 // DOF 4 along the vector from (1, 2, 3) to (3, 4, 3): n = (1, 1, 0)/sqrt 2. Curve 0 -> 4 m/s
