@@ -169,14 +169,15 @@ class PenaltySurface final : public weft::Contact {
     add("DEPTH", "search depth: up to 4 x DEPTH candidate segments per slave node", "count",
           1.0, inf, 2.0);
     add("BSORT", "cycles between bucket sorts; 0 = automatic: when the nodes have moved half "
-                   "the capture margin (MARGIN x the smallest segment edge) or a node's best "
+                   "the capture margin (MARGIN x the reference edge length) or a node's best "
                    "segment could have been cut from its DEPTH list; > 0: also every BSORT cycles",
         "count", 0.0, inf, 0.0);
     // weft's own search setting: no LS-DYNA card has it, so no deck sets it (the reader fills
     // the cards' fields only); tests and benchmarks do.
-    add("MARGIN", "weft only, not a deck field: capture margin of the bucket sort / smallest "
-                    "segment edge; trades searches against list length (time), not results: "
-                    "the segment choice does not depend on it",
+    add("MARGIN", "weft only, not a deck field: capture margin of the bucket sort / the "
+                    "reference edge length (1st percentile of the master segments' edges in "
+                    "the reference geometry); trades searches against list length (time), not "
+                    "results: the segment choice does not depend on it",
         "ratio", 0.0, inf, kMarginFraction, true);
     // Off by default: on the bench's bullet-on-layers decks 40-70 % of the nodes move a
     // quarter margin between searches, and the incremental search was 0-4 % slower there
@@ -482,7 +483,8 @@ class PenaltySurface final : public weft::Contact {
   //    needs_search() for all nodes at once (with the best key of the search) asked for a
   //    search every 1-2 cycles on the bullet runs: stacked layers give many nodes near-equal
   //    candidates at the cut.
-  // The margin is MARGIN (a quarter) x the smallest segment edge at the full search. BSORT > 0
+  // The margin is MARGIN (a quarter) x the reference edge (reference_edge()), fixed for the
+  // bind, so distortion does not shrink it (once: the current smallest edge). BSORT > 0
   // also searches every BSORT cycles; BSORT = 0 searches only on motion (weft also searched
   // every 10 cycles; on the bullet runs motion asked first, every 3-7 cycles). What a search
   // remakes: search() (incremental: only what moved more than kRefreshFraction x the margin).
@@ -556,6 +558,35 @@ class PenaltySurface final : public weft::Contact {
     return min_edge;
   }
 
+  // The edge length the capture margin is MARGIN x of: the kMarginPercentile percentile of
+  // the edges of the live master segments at the positions x (the reference ones; 0 where
+  // there are none). Of the current geometry at every search, as weft took it before, one
+  // distorted element of the 12-layer bench (its edge 0.45 x the reference one) halved the
+  // margin of the whole contact and doubled the searches; a percentile also keeps one small
+  // element of a graded mesh from setting it. The margin's size costs time, never safety:
+  // needs_search() asks for a search before any pair's distance can have changed by it.
+  static constexpr double kMarginPercentile = 0.01;
+  double reference_edge(const double* x) const {
+    std::vector<double> edges;
+    for (const Pass& p : passes_) {
+      const weft::ContactSurface& m = surf_[p.master];
+      for (int32_t g = 0; g < m.n_segments; ++g) {
+        if (m.alive && !m.alive[g]) continue;
+        const int32_t* sg = m.segments + 4 * g;
+        const int ne = sg[2] == sg[3] ? 3 : 4;
+        for (int k = 0; k < ne; ++k) {
+          const double l = norm(load(x, sg[(k + 1) % ne]) - load(x, sg[k]));
+          if (l > 0.0) edges.push_back(l);
+        }
+      }
+    }
+    if (edges.empty()) return 0.0;
+    const auto at = edges.begin() +
+                    static_cast<std::ptrdiff_t>(kMarginPercentile * static_cast<double>(edges.size() - 1));
+    std::nth_element(edges.begin(), at, edges.end());
+    return *at;
+  }
+
   // Largest displacement of a node of either surface since the search (1 + 1e-9: round-off).
   double max_displacement(const double* x) const {
     double d2 = 0.0;
@@ -588,21 +619,21 @@ class PenaltySurface final : public weft::Contact {
 
   weft::Status search(const weft::ContactStep& s) override {
     const double* x = s.nodes.x;
-    // Capture margin = MARGIN x the smallest segment edge of the master surfaces (documented in
-    // params(): BSORT). A node then cannot cross a whole segment between searches unseen.
-    const double min_edge = smallest_master_edge(x);
-    const double margin_now = std::isfinite(min_edge) ? margin_fraction_ * min_edge : 0.0;
     // The length scale of the round-off tolerances (the segment choice's rank bins, the
     // bounds' slack): half the smallest edge of the live master segments in the reference
     // configuration, taken at the first search after a bind. Of the current one at every
     // search, as weft took it, it changed with the cycles the searches fell on, that is with
     // the margin, and so did the choice of near-equal candidates; of the reference one a
     // restart finds the same.
+    // The capture margin, taken at the same search (reference_margin()): MARGIN x a low
+    // percentile of the reference edges of the live master segments.
     if (!searched_) {
-      const double edge = smallest_master_edge(s.nodes.x0 ? s.nodes.x0 : x);
+      const double* x0 = s.nodes.x0 ? s.nodes.x0 : x;
+      const double edge = smallest_master_edge(x0);
       length_scale_ = std::isfinite(edge) ? 0.5 * edge : 0.0;
       rank_bin_ = kRankBin * length_scale_;
       if (!(rank_bin_ > 0.0)) rank_bin_ = std::numeric_limits<double>::min();
+      margin_ = margin_fraction_ * reference_edge(x0);
     }
     if (caps_pending_) {
       weft::ContactSurface sf = surf_[0];
@@ -613,11 +644,10 @@ class PenaltySurface final : public weft::Contact {
     }
     if (single_ && !own_ready_) find_own_neighbourhoods(x);
     // Incremental (INCR 1) unless this is the first search of the bind, SOFT 2 (its own
-    // search), the smallest edge (so the margin the boxes were inflated by) moved by more than
-    // a quarter, or the half thicknesses grew by more than a quarter of the margin since the
+    // search), or the half thicknesses grew by more than a quarter of the margin since the
     // full search (the boxes keep the full search's inflation; their growth uses up margin).
-    bool full = !searched_ || !incremental_ || seg_ || !(margin_now >= 0.8 * margin_) ||
-                !(margin_now <= 1.25 * margin_);
+    // The margin is fixed for the bind, so every box keeps the inflation it was made with.
+    bool full = !searched_ || !incremental_ || seg_;
     if (!full) {
       double grow_seg = 0.0, change_seg = 0.0, grow_node = 0.0;
       thickness_change(grow_seg, change_seg, grow_node);
@@ -625,15 +655,16 @@ class PenaltySurface final : public weft::Contact {
     }
     if (!full) full = !incremental_search(x);
     if (full) {
-      margin_ = margin_now;
       ++stats_.full;
       for (const int32_t i : tracked_)
         for (int c = 0; c < 3; ++c) x_box_[3 * i + c] = x[3 * i + c];
       for (size_t k = 0; k < slaves_.size(); ++k)
         for (int c = 0; c < 3; ++c) x_list_[3 * k + c] = x[3 * slaves_[k].node + c];
       // SOFT 2's capture margin: half the smallest edge now (what the node passes' margin was).
-      if (seg_) seg_->search(x, std::isfinite(min_edge) ? 0.5 * min_edge : 0.0);
-      else
+      if (seg_) {
+        const double min_edge = smallest_master_edge(x);
+        seg_->search(x, std::isfinite(min_edge) ? 0.5 * min_edge : 0.0);
+      } else
         for (size_t pi = 0; pi < passes_.size(); ++pi) build_candidates(pi, x);
       for (int side = 0; side < 2; ++side) {
         const weft::ContactSurface& sf = surf_[side];
@@ -1338,7 +1369,7 @@ class PenaltySurface final : public weft::Contact {
 
  private:
   static constexpr int kMaxCandidates = 64;         // bound of the per-node candidate list
-  // Capture margin / smallest segment edge (MARGIN's default). The margin trades searches
+  // Capture margin / reference edge (MARGIN's default). The margin trades searches
   // against list length: every node's list is made at each search, of the boxes (inflated by
   // the margin) that hold it, so a wider margin searches less often but each search and each
   // list costs more, and the DEPTH cut leaves more candidates out, whose check in force() then

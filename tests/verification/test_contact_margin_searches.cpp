@@ -1,0 +1,46 @@
+// Manual (disabled) count of penalty_surface's searches on the bench's bullet decks
+// (bench/bench_decks.h, 1000 cycles), for bench/README.md:
+//   test_contact_margin_searches --gtest_also_run_disabled_tests
+// (the counts of an older build: build this test with its plugin source).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <regex>
+#include <string>
+
+#include "bench_decks.h"
+#include "io/keyword_reader.h"
+#include "plugin/loader.h"
+#include "time/solver.h"
+
+namespace {
+
+TEST(ContactMarginSearches, DISABLED_searches_per_1000_cycles_on_the_bullet_decks) {
+  const auto reg = weft::load_registry({WEFT_PLUGIN_BUILD_DIR});
+  for (int layers : {3, 12}) {
+    weft::Model model = weft::read_deck_text(weft::bench::bullet_deck(layers, 1000, true, nullptr, 0.0),
+                                             "bullet.k", *reg);
+    setenv("WEFT_CONTACT_STATS", "1", 1);
+    ::testing::internal::CaptureStderr();
+    {
+      weft::RunOptions o;
+      o.write_files = false;
+      o.progress = 0;
+      o.threads = 1;
+      weft::Solver s(model, reg, o);
+      const auto r = s.run();
+      EXPECT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+    }
+    const std::string err = ::testing::internal::GetCapturedStderr();
+    unsetenv("WEFT_CONTACT_STATS");
+    const std::regex line("penalty_surface: ([0-9]+) full and ([0-9]+) incremental searches");
+    int n = 0;
+    for (std::sregex_iterator it(err.begin(), err.end(), line), end; it != end; ++it, ++n)
+      std::printf("%d layers, contact %d: %s full + %s incremental searches in 1000 cycles\n", layers,
+                  n, (*it)[1].str().c_str(), (*it)[2].str().c_str());
+    EXPECT_GT(n, 0);
+  }
+}
+
+}  // namespace
