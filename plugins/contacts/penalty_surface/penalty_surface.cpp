@@ -625,7 +625,7 @@ class PenaltySurface final : public weft::Contact {
     // search, as weft took it, it changed with the cycles the searches fell on, that is with
     // the margin, and so did the choice of near-equal candidates; of the reference one a
     // restart finds the same.
-    // The capture margin, taken at the same search (reference_margin()): MARGIN x a low
+    // The capture margin, taken at the same search (reference_edge()): MARGIN x a low
     // percentile of the reference edges of the live master segments.
     if (!searched_) {
       const double* x0 = s.nodes.x0 ? s.nodes.x0 : x;
