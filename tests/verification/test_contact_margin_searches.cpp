@@ -44,11 +44,11 @@ TEST(ContactMarginSearches, DISABLED_searches_per_1000_cycles_on_the_bullet_deck
     const std::string err = ::testing::internal::GetCapturedStderr();
     std::printf("%d layers: %.2f s CPU (run and setup)\n", layers, cpu);
     unsetenv("WEFT_CONTACT_STATS");
-    const std::regex line("penalty_surface: ([0-9]+) full and ([0-9]+) incremental searches");
+    // The plugin's line: full and incremental searches, ..., lists remade in force().
+    const std::regex line("penalty_surface: ([0-9]+) full and ([0-9]+) incremental searches[^\n]*");
     int n = 0;
     for (std::sregex_iterator it(err.begin(), err.end(), line), end; it != end; ++it, ++n)
-      std::printf("%d layers, contact %d: %s full + %s incremental searches in 1000 cycles\n", layers,
-                  n, (*it)[1].str().c_str(), (*it)[2].str().c_str());
+      std::printf("%d layers, contact %d (1000 cycles): %s\n", layers, n, (*it)[0].str().c_str());
     EXPECT_GT(n, 0);
   }
 }

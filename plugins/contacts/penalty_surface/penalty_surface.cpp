@@ -71,6 +71,7 @@
 /// SOFT = 2 replaces the node passes by the segment-to-segment integration of
 /// segment_penalty.h (the search trigger and capture margin stay the ones here).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -300,10 +301,11 @@ class PenaltySurface final : public weft::Contact {
     if (std::getenv("WEFT_CONTACT_STATS"))
       std::fprintf(stderr,
                    "penalty_surface: %lld full and %lld incremental searches, %lld boxes and %lld "
-                   "lists remade incrementally, %lld list patches\n",
+                   "lists remade incrementally, %lld list patches, %lld lists remade in force()\n",
                    static_cast<long long>(stats_.full), static_cast<long long>(stats_.incremental),
                    static_cast<long long>(stats_.reboxed), static_cast<long long>(stats_.relisted),
-                   static_cast<long long>(stats_.patched));
+                   static_cast<long long>(stats_.patched),
+                   static_cast<long long>(stats_.force_relisted.load()));
   }
 
   std::string describe() const override {
@@ -1123,6 +1125,7 @@ class PenaltySurface final : public weft::Contact {
             // Its list position (needs_search); only this node's entry is written.
             for (int c = 0; c < 3; ++c) x_list_[3 * k + c] = x[3 * sl.node + c];
             node_candidates(pi, k, x, round_off, near);
+            stats_.force_relisted.fetch_add(1, std::memory_order_relaxed);
             d_ref_[k] = drift;
             choose();
           }
@@ -1811,6 +1814,9 @@ class PenaltySurface final : public weft::Contact {
   // Counts for WEFT_CONTACT_STATS (stderr at the end): searches, boxes and lists remade.
   struct Stats {
     int64_t full = 0, incremental = 0, reboxed = 0, relisted = 0, patched = 0;
+    // Lists remade in force() (a list cut to K that failed its check): the threads count, a
+    // relaxed atomic (rare: no cost worth a per-thread count, and no result depends on it).
+    std::atomic<int64_t> force_relisted{0};
   } stats_;
   // force(): what each slave node gives the model this cycle, summed in node order.
   struct SlaveOut {
