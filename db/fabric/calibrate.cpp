@@ -29,44 +29,70 @@ Comparison compare(const ImpactRun& model, const ImpactRun& ref, const CompareOp
   return c;
 }
 
+namespace {
+
+// The searched coordinates: log of each ratio, in the order density, modulus, shear, crimp, low.
+constexpr int kAll = 5;
+std::array<double, kAll> as_array(const MembraneRatios& r) { return {r.density, r.modulus, r.shear, r.crimp, r.low}; }
+MembraneRatios from_array(const std::array<double, kAll>& a) { return {a[0], a[1], a[2], a[3], a[4]}; }
+
+}  // namespace
+
 std::vector<Evaluation> search_membrane(const SearchOptions& o,
                                         const std::function<Evaluation(const MembraneRatios&)>& eval) {
-  using P = std::array<double, 3>;
-  const P lo{std::log(o.lo.density), std::log(o.lo.modulus), std::log(o.lo.shear)};
-  const P hi{std::log(o.hi.density), std::log(o.hi.modulus), std::log(o.hi.shear)};
+  // Free coordinates: the three linear ratios unless fix_linear, the two de-crimping ones if
+  // nonlinear; the others stay at the start values.
+  std::vector<int> free;
+  if (!o.fix_linear) free = {0, 1, 2};
+  if (o.nonlinear) free.push_back(3), free.push_back(4);
+  if (free.empty()) throw WaveError("search_membrane: nothing to search (fix_linear without nonlinear)");
+  if (o.nonlinear && !(o.start.crimp > 0))
+    throw WaveError("search_membrane: the de-crimping search needs a start crimp strain > 0");
+  const int n = static_cast<int>(free.size());
+  const auto lo_all = as_array(o.lo), hi_all = as_array(o.hi), x_all = as_array(o.start);
+  using P = std::vector<double>;
+  P lo(n), hi(n), x0(n);
+  for (int k = 0; k < n; ++k) {
+    lo[k] = std::log(lo_all[free[k]]);
+    hi[k] = std::log(hi_all[free[k]]);
+    x0[k] = std::log(x_all[free[k]]);
+  }
   auto clamp = [&](P p) {
-    for (int k = 0; k < 3; ++k) p[k] = std::clamp(p[k], lo[k], hi[k]);
+    for (int k = 0; k < n; ++k) p[k] = std::clamp(p[k], lo[k], hi[k]);
     return p;
   };
-  auto ratios = [](const P& p) { return MembraneRatios{std::exp(p[0]), std::exp(p[1]), std::exp(p[2])}; };
+  auto ratios = [&](const P& p) {
+    auto a = x_all;
+    for (int k = 0; k < n; ++k) a[free[k]] = std::exp(p[k]);
+    return from_array(a);
+  };
   std::vector<Evaluation> log;
   auto f = [&](const P& p) -> double {
     if (static_cast<int>(log.size()) >= o.max_evals) return HUGE_VAL;
     log.push_back(eval(ratios(p)));
     return log.back().c.objective;
   };
-  P x0 = clamp({std::log(o.start.density), std::log(o.start.modulus), std::log(o.start.shear)});
-  std::array<P, 4> s;
-  std::array<double, 4> fs;
-  s[0] = x0;
-  for (int k = 0; k < 3; ++k) {
-    s[k + 1] = x0;
+  x0 = clamp(x0);
+  std::vector<P> s(n + 1, x0);
+  std::vector<double> fs(n + 1);
+  for (int k = 0; k < n; ++k) {
     // Step inwards when the start sits on the upper bound.
     s[k + 1][k] += (x0[k] + o.initial_step <= hi[k]) ? o.initial_step : -o.initial_step;
     s[k + 1] = clamp(s[k + 1]);
   }
-  for (int k = 0; k < 4; ++k) fs[k] = f(s[k]);
+  for (int k = 0; k <= n; ++k) fs[k] = f(s[k]);
   while (static_cast<int>(log.size()) < o.max_evals) {
-    std::array<int, 4> idx{0, 1, 2, 3};
+    std::vector<int> idx(n + 1);
+    for (int k = 0; k <= n; ++k) idx[k] = k;
     std::sort(idx.begin(), idx.end(), [&](int a, int b) { return fs[a] < fs[b]; });
-    const int best = idx[0], worst = idx[3], second = idx[2];
-    P cen{0, 0, 0};
-    for (int k = 0; k < 4; ++k)
+    const int best = idx[0], worst = idx[n], second = idx[n - 1];
+    P cen(n, 0.0);
+    for (int k = 0; k <= n; ++k)
       if (k != worst)
-        for (int j = 0; j < 3; ++j) cen[j] += s[k][j] / 3.0;
+        for (int j = 0; j < n; ++j) cen[j] += s[k][j] / n;
     auto along = [&](double t) {
-      P p;
-      for (int j = 0; j < 3; ++j) p[j] = cen[j] + t * (s[worst][j] - cen[j]);
+      P p(n);
+      for (int j = 0; j < n; ++j) p[j] = cen[j] + t * (s[worst][j] - cen[j]);
       return clamp(p);
     };
     const P xr = along(-1.0);
@@ -85,9 +111,9 @@ std::vector<Evaluation> search_membrane(const SearchOptions& o,
         s[worst] = xc, fs[worst] = fc;
       } else {
         // Shrink towards the best vertex.
-        for (int k = 0; k < 4; ++k) {
+        for (int k = 0; k <= n; ++k) {
           if (k == best) continue;
-          for (int j = 0; j < 3; ++j) s[k][j] = s[best][j] + 0.5 * (s[k][j] - s[best][j]);
+          for (int j = 0; j < n; ++j) s[k][j] = s[best][j] + 0.5 * (s[k][j] - s[best][j]);
           fs[k] = f(s[k]);
         }
       }

@@ -35,7 +35,9 @@ Comparison compare(const ImpactRun& model, const ImpactRun& ref, const CompareOp
 
 struct SearchOptions {
   MembraneRatios start;
-  MembraneRatios lo{0.3, 0.05, 1e-4}, hi{2.0, 1.0, 0.1};
+  MembraneRatios lo{0.3, 0.05, 1e-4, 1e-4, 0.02}, hi{2.0, 1.0, 0.1, 0.05, 1.0};
+  bool nonlinear = false;   // also search the de-crimping strain and low-stiffness ratio
+  bool fix_linear = false;  // hold density, modulus and shear at the start values
   int max_evals = 24;
   double initial_step = 0.25;  // of log(ratio) for the starting simplex
 };
@@ -46,7 +48,7 @@ struct Evaluation {
   double wall_s = 0;
 };
 
-// Bounded Nelder-Mead in log(ratio): `eval` runs the patch model for a set of ratios. Returns
+// Bounded Nelder-Mead in log(ratio) over the free ratios (SearchOptions): `eval` runs the patch model for a set of ratios. Returns
 // every evaluation in order (the best is the one with the smallest objective).
 std::vector<Evaluation> search_membrane(const SearchOptions& o,
                                         const std::function<Evaluation(const MembraneRatios&)>& eval);

@@ -73,6 +73,10 @@ MembraneConstants membrane_constants(const LayerInput& layer, const MembraneRati
   m.rho = r.density * areal / m.thickness;
   m.E = r.modulus * rec.youngs_modulus;
   m.G = r.shear * m.E;
+  if (r.crimp < 0 || (r.crimp > 0 && !(r.low > 0 && r.low <= 1)))
+    throw WaveError("de-crimping membrane: crimp strain must be >= 0 and the low-stiffness ratio in (0, 1] (crimp " +
+                    std::to_string(r.crimp) + ", low " + std::to_string(r.low) + ")");
+  if (r.crimp > 0) m.eps_c = r.crimp, m.r_low = r.low;
   return m;
 }
 
@@ -85,7 +89,7 @@ std::string with_membrane(const std::string& include_k, int64_t mid, const Membr
   for (size_t i = 0; i < lines.size(); ++i) {
     if (lines[i].rfind("*MAT_ORTHOTROPIC_ELASTIC", 0) != 0) continue;
     std::vector<size_t> cards;
-    for (size_t k = i + 1; k < lines.size() && cards.size() < 2; ++k) {
+    for (size_t k = i + 1; k < lines.size() && cards.size() < 5; ++k) {
       if (!lines[k].empty() && lines[k][0] == '*') break;
       if (lines[k].empty() || lines[k][0] == '$') continue;
       cards.push_back(k);
@@ -117,6 +121,19 @@ std::string with_membrane(const std::string& include_k, int64_t mid, const Membr
     };
     lines[cards[0]] = join(f1);
     lines[cards[1]] = join(f2);
+    if (m.eps_c > 0) {
+      // Card 5 (weft extension) needs cards 3 and 4 before it: AOPT 0 needs nothing from them.
+      if (cards.size() < 4) {
+        if (std::stod(f2[3]) != 0.0)
+          throw WaveError("with_membrane: the membrane has AOPT " + f2[3] + " but no cards 3-4; cannot add card 5");
+        std::string add = cards.size() < 3 ? "0,0,0,0,0,0,1,0\n0,0,0,0,0,0,0,0" : "0,0,0,0,0,0,0,0";
+        lines[cards.back()] += "\n" + add;
+        cards.resize(4, cards.back());
+      }
+      std::snprintf(b, sizeof b, "%.9g,%.9g,%.9g,%.9g", m.eps_c, m.eps_c, m.r_low, m.r_low);
+      if (cards.size() >= 5) lines[cards[4]] = b;
+      else lines[cards.back()] += std::string("\n") + b;
+    }
     ++done;
   }
   if (done != 1)

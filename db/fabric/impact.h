@@ -32,14 +32,20 @@ struct MembraneRatios {
   double density = 0.8;    // areal density of the membrane / areal density of the woven patch
   double modulus = 0.3;    // E of the membrane / E of the yarn
   double shear = 0.0042;   // G / E of the membrane
+  // weft's de-crimping membrane (orthotropic_elastic card 5, EPCA = EPCB, RLOA = RLOB): the
+  // fibre strain up to which the membrane has low * E, E beyond; crimp 0 = linear membrane.
+  double crimp = 0.0;
+  double low = 1.0;
 };
 
 struct MembraneConstants {
   double rho = 0, E = 0, G = 0, thickness = 0;
+  double eps_c = 0, r_low = 0;  // de-crimping strain and low-stiffness ratio (0: linear)
 };
 MembraneConstants membrane_constants(const LayerInput& layer, const MembraneRatios& r);
 // The include with the membrane material's cards 1-2 rewritten (RO, EA = EB, GAB; the rest as
-// it was). Throws when the membrane's *MAT_ORTHOTROPIC_ELASTIC card is not found.
+// it was); with eps_c > 0 also card 5 (EPCA = EPCB, RLOA = RLOB; blank cards 3-4 added when
+// the include has none, which is only valid for AOPT 0). Throws when the membrane's *MAT_ORTHOTROPIC_ELASTIC card is not found.
 std::string with_membrane(const std::string& include_k, int64_t membrane_mid, const MembraneConstants& m);
 
 struct ImpactOptions {

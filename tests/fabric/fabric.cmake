@@ -3,3 +3,8 @@ weft_add_test(NAME test_fabric_waves LABEL fabric SOURCES ${CMAKE_CURRENT_LIST_D
               ${CMAKE_CURRENT_LIST_DIR}/test_fabric_tension.cpp
               LIBS weft-fabric)
 target_include_directories(test_fabric_waves PRIVATE ${PROJECT_SOURCE_DIR}/tests/verification)
+# weft's de-crimping membrane (orthotropic_elastic card 5): closed form, work, wave speeds.
+weft_add_test(NAME test_membrane_decrimp LABEL fabric SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_membrane_decrimp.cpp
+              LIBS weft-fabric)
+target_include_directories(test_membrane_decrimp PRIVATE ${PROJECT_SOURCE_DIR}/tests/verification
+                           ${PROJECT_SOURCE_DIR}/tests/plugin)

@@ -62,11 +62,12 @@ std::array<std::array<double, 3>, 3> probed_compliance(double theta) {
   return s;
 }
 
-TEST(OrthotropicElastic, registered_with_four_cards) {
+TEST(OrthotropicElastic, registered_with_four_cards_and_the_weft_extension_card) {
   const auto& f = factory("orthotropic_elastic");
   EXPECT_EQ(registry().material_for_keyword("*MAT_002"), &f);
   EXPECT_EQ(registry().material_for_keyword("*MAT_ORTHOTROPIC_ELASTIC"), &f);
-  ASSERT_EQ(f.keyword.cards.size(), 4u);
+  // LS-DYNA's four cards, then card 5: weft's de-crimping extension (test_membrane_decrimp).
+  ASSERT_EQ(f.keyword.cards.size(), 5u);
   for (const auto& card : f.keyword.cards) {
     EXPECT_EQ(card.size(), 8u);
     for (const auto& field : card)

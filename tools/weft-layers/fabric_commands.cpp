@@ -108,7 +108,7 @@ json comparison_json(const wf::MembraneRatios& r, const wf::Comparison& c) {
   const char* names[4] = {"x_x", "x_z", "xy_x", "xy_z"};
   json prof = json::object();
   for (int k = 0; k < 4; ++k) prof[names[k]] = {{"model", profile_json(c.p[k])}, {"reference", profile_json(c.ref[k])}};
-  return {{"ratios", {{"density", r.density}, {"modulus", r.modulus}, {"shear", r.shear}}},
+  return {{"ratios", {{"density", r.density}, {"modulus", r.modulus}, {"shear", r.shear}, {"crimp", r.crimp}, {"low", r.low}}},
           {"cwpe", {{"x_x", c.cwpe.x_x}, {"x_z", c.cwpe.x_z}, {"xy_x", c.cwpe.xy_x}, {"xy_z", c.cwpe.xy_z}}},
           {"t_fail", c.t_fail}, {"t_fail_ref", c.t_fail_ref}, {"dt_rel", c.dt_rel}, {"objective", c.objective},
           {"profiles", prof}};
@@ -177,10 +177,20 @@ void run_calibrate(const FabricCommands& c, const std::string& db_path, const we
                  rref.t_fail * 1e6);
   }
   if (c.start.size() != 3) throw wf::WaveError("--start needs three values: density modulus shear");
-  const wf::MembraneRatios start{c.start[0], c.start[1], c.start[2]};
+  wf::MembraneRatios start{c.start[0], c.start[1], c.start[2]};
+  if (c.nonlinear) {
+    if (c.start_nonlinear.size() != 2) throw wf::WaveError("--start-nonlinear needs two values: crimp low");
+    start.crimp = c.start_nonlinear[0];
+    start.low = c.start_nonlinear[1];
+  } else if (c.fix_linear) {
+    throw wf::WaveError("--fix-linear without --nonlinear: nothing to search");
+  }
+  // The recipe's [membrane] has no de-crimping keys: a stored non-linear membrane would not
+  // survive a rebuild of the layer, so it is not stored.
+  if (c.nonlinear && c.store) throw wf::WaveError("--store with --nonlinear: the recipe cannot hold the de-crimping membrane");
   int n_eval = 0;
   std::ofstream log(c.out + "/evaluations.csv");
-  log << "eval,density_ratio,modulus_ratio,shear_ratio,cwpe_x_x,cwpe_x_z,cwpe_xy_x,cwpe_xy_z,t_fail,t_fail_ref,objective,wall_s\n";
+  log << "eval,density_ratio,modulus_ratio,shear_ratio,crimp_strain,low_ratio,cwpe_x_x,cwpe_x_z,cwpe_xy_x,cwpe_xy_z,t_fail,t_fail_ref,objective,wall_s\n";
   auto eval = [&](const wf::MembraneRatios& r) {
     char dir[64];
     std::snprintf(dir, sizeof dir, "/eval_%03d", n_eval++);
@@ -191,8 +201,8 @@ void run_calibrate(const FabricCommands& c, const std::string& db_path, const we
     e.c = wf::compare(run, rref, co);
     e.wall_s = run.wall_s;
     char row[512];
-    std::snprintf(row, sizeof row, "%d,%.6g,%.6g,%.6g,%.5f,%.5f,%.5f,%.5f,%.6g,%.6g,%.5f,%.1f", n_eval - 1, r.density,
-                  r.modulus, r.shear, e.c.cwpe.x_x, e.c.cwpe.x_z, e.c.cwpe.xy_x, e.c.cwpe.xy_z, e.c.t_fail,
+    std::snprintf(row, sizeof row, "%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.5f,%.5f,%.5f,%.5f,%.6g,%.6g,%.5f,%.1f", n_eval - 1,
+                  r.density, r.modulus, r.shear, r.crimp, r.crimp > 0 ? r.low : 1.0, e.c.cwpe.x_x, e.c.cwpe.x_z, e.c.cwpe.xy_x, e.c.cwpe.xy_z, e.c.t_fail,
                   e.c.t_fail_ref, e.c.objective, e.wall_s);
     log << row << "\n" << std::flush;
     std::fprintf(stderr, "eval %s\n", row);
@@ -203,6 +213,8 @@ void run_calibrate(const FabricCommands& c, const std::string& db_path, const we
     wf::SearchOptions so;
     so.start = start;
     so.max_evals = c.max_evals;
+    so.nonlinear = c.nonlinear;
+    so.fix_linear = c.fix_linear;
     evals = wf::search_membrane(so, eval);
   } else {
     evals.push_back(eval(start));
@@ -224,8 +236,9 @@ void run_calibrate(const FabricCommands& c, const std::string& db_path, const we
     print_table("start constants (0.8 / 0.3 / 0.0042 unless --start)", evals[0].c);
     if (evals.size() > 1) {
       char t[200];
-      std::snprintf(t, sizeof t, "calibrated (best of %zu): density %.4g, modulus %.4g, shear %.4g", evals.size(),
-                    evals[best].r.density, evals[best].r.modulus, evals[best].r.shear);
+      std::snprintf(t, sizeof t, "calibrated (best of %zu): density %.4g, modulus %.4g, shear %.4g, crimp %.4g, low %.4g",
+                    evals.size(), evals[best].r.density, evals[best].r.modulus, evals[best].r.shear,
+                    evals[best].r.crimp, evals[best].r.crimp > 0 ? evals[best].r.low : 1.0);
       print_table(t, evals[best].c);
     }
     std::printf("wall time %.1f s (reference run %.1f s); results in %s/\n", wall, rref.wall_s, c.out.c_str());
@@ -355,6 +368,12 @@ const FabricCommands& add_fabric_commands(CLI::App& app) {
   c.calibrate->add_option("--weight", c.weight, "objective weight of |t_fail - t_fail_ref| / t_fail_ref")->capture_default_str();
   c.calibrate->add_option("--threads", c.threads, "solver threads (0: OpenMP's default)")->capture_default_str();
   c.calibrate->add_flag("--store", c.store, "store the best ratios with the patch layer");
+  c.calibrate->add_flag("--nonlinear", c.nonlinear,
+                        "de-crimping membrane (weft extension, orthotropic_elastic card 5): also search the crimp strain and "
+                        "the low/full stiffness ratio");
+  c.calibrate->add_option("--start-nonlinear", c.start_nonlinear, "with --nonlinear: start crimp strain and low/full ratio")
+      ->expected(2)->capture_default_str();
+  c.calibrate->add_flag("--fix-linear", c.fix_linear, "with --nonlinear: hold density, modulus, shear at --start");
 
   c.tension = app.add_subcommand("tension", "warp strip tension of a woven recipe (study Fig. 3): sigma/E vs elongation per SFS, failure elongation");
   c.tension->add_option("recipe", c.recipe, "recipe TOML (quarter symmetry; the patch is the strip)")->required();

@@ -21,6 +21,10 @@ struct FabricCommands {
   double velocity = 300.0, end_time = 40e-6, friction = 0.1, level_x = 1e-6, level_z = 1e-4, weight = 1.0;
   std::vector<double> start{0.8, 0.3, 0.0042};
   bool store = false;
+  // de-crimping membrane (orthotropic_elastic card 5): start crimp strain and low/full ratio;
+  // --nonlinear searches them, --fix-linear holds the three ratios of --start
+  std::vector<double> start_nonlinear{0.005, 0.5};
+  bool nonlinear = false, fix_linear = false;
   // tension
   std::string recipe, tension_out = "tension";
   std::vector<double> sfs{0.01, 0.1, 1.0};

@@ -4,6 +4,18 @@
 /// material angle, multiplied by the plane-stress orthotropic stiffness, and the stress increment
 /// is rotated back, so stress is stored in the element's corotational frame.
 /// LS-DYNA Theory Manual, Material Model 2: compliance with nu_ab / E_a = nu_ba / E_b.
+///
+/// weft extension (card 5, not in LS-DYNA's *MAT_002; a deck with it does not run in LS-DYNA):
+/// a de-crimping fibre response along a and b (woven fabric straightens its yarns before they
+/// stretch; the study's remark at the end of section 2.3). EPCA > 0 makes the a-direction
+/// stress a function of the total fibre strain e_a (summed from the rotated increments):
+///   sigma_a(e) = RLOA EA e                        for e <= EPCA (compression included)
+///   sigma_a(e) = RLOA EA EPCA + EA (e - EPCA)     for e >  EPCA
+/// (bilinear, a kink at EPCA, continuous stress), likewise b with EPCB, RLOB, EB. It derives
+/// from the potential W(e) = integral of sigma_a de, so whatever the path the work done is
+/// W(e_end) - W(e_start): elastic work comes back on unloading. The update adds
+/// sigma(e_new) - sigma(e_old) to the old stress (so initial stresses are kept, as the linear
+/// law keeps them). PRBA must be 0 then (the fibre laws are uncoupled); shear as the linear law.
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -53,7 +65,9 @@ class OrthotropicElastic final : public weft::Material {
     k.cards = {{"MID", "RO", "EA", "EB", "EC", "PRBA", "PRCA", "PRCB"},
                {"GAB", "GBC", "GCA", "AOPT", "G", "SIGF", "-", "-"},
                {"XP", "YP", "ZP", "A1", "A2", "A3", "MACF", "IHIS"},
-               {"V1", "V2", "V3", "D1", "D2", "D3", "BETA", "REF"}};
+               {"V1", "V2", "V3", "D1", "D2", "D3", "BETA", "REF"},
+               // weft extension: de-crimping fibre response (see the file comment).
+               {"EPCA", "EPCB", "RLOA", "RLOB", "-", "-", "-", "-"}};
     // Cards 3 and 4 only matter for AOPT > 0 or a material angle; LS-DYNA still expects them,
     // but a membrane deck with AOPT 0 and BETA 0 is complete without them.
     k.required_cards = 2;
@@ -101,6 +115,16 @@ class OrthotropicElastic final : public weft::Material {
     s.add("BETA", "material angle for AOPT 0, added to the element's angle", "degree", -inf, inf,
           0.0);
     s.add("REF", "use reference geometry for the axes (only 0)", "flag", 0.0, 0.0, 0.0);
+    s.add("EPCA",
+          "weft extension: de-crimping strain along a (EA applies beyond it, RLOA EA below; "
+          "0 = linear)",
+          "ratio", 0.0, inf, 0.0);
+    s.add("EPCB", "weft extension: de-crimping strain along b (0 = linear)", "ratio", 0.0, inf,
+          0.0);
+    s.add("RLOA", "weft extension: stiffness below EPCA / EA, in (0, 1] (needs EPCA > 0)",
+          "ratio", 0.0, 1.0, 0.0);
+    s.add("RLOB", "weft extension: stiffness below EPCB / EB, in (0, 1] (needs EPCB > 0)",
+          "ratio", 0.0, 1.0, 0.0);
     return s;
   }
 
@@ -122,6 +146,30 @@ class OrthotropicElastic final : public weft::Material {
                         "(need PRBA^2 EA/EB < 1)",
                         prba, ea / eb));
     }
+    // The de-crimping extension: both fields of a direction or neither.
+    const char* dir[2] = {"a", "b"};
+    const char* eps[2] = {"EPCA", "EPCB"};
+    const char* rlo[2] = {"RLOA", "RLOB"};
+    bool decrimp = false;
+    for (int k = 0; k < 2; ++k) {
+      const double ep = p.get(eps[k]), rl = p.get(rlo[k]);
+      if (ep > 0.0) {
+        decrimp = true;
+        if (!(rl > 0.0))
+          e.push_back(std::string(eps[k]) + " > 0 needs " + rlo[k] + " in (0, 1] (the " +
+                      dir[k] + "-direction stiffness below the de-crimping strain / E" +
+                      (k ? "B" : "A") + ")");
+      } else if (rl != 0.0) {
+        e.push_back(fmt((std::string(rlo[k]) + " = %g without " + eps[k] +
+                         " > 0: a low stiffness needs a de-crimping strain (or leave it 0)")
+                            .c_str(),
+                        rl));
+      }
+    }
+    if (decrimp && prba != 0.0)
+      e.push_back(fmt("PRBA = %g with the de-crimping extension (EPCA/EPCB): the fibre laws are "
+                      "uncoupled, PRBA must be 0",
+                      prba));
     if (p.get("G") != 0.0 || p.get("SIGF") != 0.0)
       e.push_back("G, SIGF: frequency-independent damping is not implemented (leave them 0)");
     const double macf = p.get("MACF");
@@ -143,6 +191,9 @@ class OrthotropicElastic final : public weft::Material {
         aopt_(static_cast<int32_t>(p.get("AOPT"))),
         beta_(aopt_ == 0 ? p.get("BETA") * std::numbers::pi / 180.0 : 0.0),
         q_(ea_, eb_, p.get("PRBA"), gab_) {
+    fib_[0] = {ea_, p.get("EPCA"), p.get("RLOA")};
+    fib_[1] = {eb_, p.get("EPCB"), p.get("RLOB")};
+    decrimp_ = fib_[0].eps_c > 0.0 || fib_[1].eps_c > 0.0;
     a_[0] = p.get("A1");
     a_[1] = p.get("A2");
     a_[2] = p.get("A3");
@@ -161,7 +212,9 @@ class OrthotropicElastic final : public weft::Material {
     m.poisson = ea_ >= eb_ ? nu_ab : q_.q12 / q_.q11;
     m.shear = gab_;
     m.bulk = m.youngs / (3.0 * (1.0 - 2.0 * std::fmin(m.poisson, 0.45)));
-    m.state_size = 0;
+    // De-crimping: the total fibre strains along a and b (material frame) are history.
+    m.state_size = decrimp_ ? 2 : 0;
+    if (decrimp_) m.state_names = {"fibre_strain_a", "fibre_strain_b"};
     m.aopt = aopt_;
     m.a_vector[0] = a_[0];
     m.a_vector[1] = a_[1];
@@ -192,8 +245,18 @@ class OrthotropicElastic final : public weft::Material {
       const PlaneRotation r(theta);
       double dm[6], ds[6], dse[6];
       r.strain_to_material(de, dm);
-      ds[0] = q_.q11 * dm[0] + q_.q12 * dm[1];
-      ds[1] = q_.q12 * dm[0] + q_.q22 * dm[1];
+      if (decrimp_) {
+        // Stress from the total fibre strain (path-independent: sigma = dW/de per fibre).
+        double* e = b.state + 2 * i;
+        for (int k = 0; k < 2; ++k) {
+          const double e_new = e[k] + dm[k];
+          ds[k] = fib_[k].stress(e_new) - fib_[k].stress(e[k]);
+          e[k] = e_new;
+        }
+      } else {
+        ds[0] = q_.q11 * dm[0] + q_.q12 * dm[1];
+        ds[1] = q_.q12 * dm[0] + q_.q22 * dm[1];
+      }
       ds[2] = 0.0;
       ds[3] = q_.q66 * dm[3];
       ds[4] = gbc_ * dm[4];
@@ -216,6 +279,17 @@ class OrthotropicElastic final : public weft::Material {
   int32_t aopt_;
   double beta_;  ///< [rad], AOPT 0 only
   PlaneOrtho q_;
+  /// Fibre law along one material axis (weft's de-crimping extension; eps_c 0 = linear E).
+  struct Fibre {
+    double e_full = 0.0, eps_c = 0.0, r_low = 0.0;
+    double stress(double e) const {
+      if (!(eps_c > 0.0)) return e_full * e;
+      const double lo = r_low * e_full;
+      return e <= eps_c ? lo * e : lo * eps_c + e_full * (e - eps_c);
+    }
+  };
+  Fibre fib_[2];
+  bool decrimp_ = false;
   double a_[3] = {1.0, 0.0, 0.0};
   double sound_speed_ = 0.0;
 };
