@@ -16,3 +16,11 @@ add_executable(bench_decks bench_decks.cpp)
 target_link_libraries(bench_decks PRIVATE weft-core)  # deck_builder.h includes core headers
 target_include_directories(bench_decks PRIVATE ${PROJECT_SOURCE_DIR}/tests/verification)
 target_compile_definitions(bench_decks PRIVATE WEFT_PLUGIN_BUILD_DIR="${WEFT_PLUGIN_BUILD_DIR}")
+
+# Search counts of the contact on the bullet decks (bench/README.md, cont20).
+add_executable(bench_searches bench_searches.cpp)
+target_link_libraries(bench_searches PRIVATE weft-core)
+target_include_directories(bench_searches PRIVATE ${PROJECT_SOURCE_DIR}/tests/verification
+  ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(bench_searches PRIVATE WEFT_PLUGIN_BUILD_DIR="${WEFT_PLUGIN_BUILD_DIR}")
+add_dependencies(bench_searches weft_all_plugins)
