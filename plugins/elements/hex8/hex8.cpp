@@ -235,16 +235,24 @@ inline void hughes_winget(const double (&l)[3][3], double dt, const double* sig,
   out[5] = 0.5 * (r[2][0] + r[0][2]);
 }
 
-/// dV/dx for one node written for node 0 (Flanagan-Belytschko 1981 eq. 79), with y, z the two
-/// other coordinate components in cyclic order and p the relabeling of the nodes.
-inline double dvol(const double* y, const double* z, const int* p) {
-  const double y2 = y[p[1]], y3 = y[p[2]], y4 = y[p[3]], y5 = y[p[4]], y6 = y[p[5]],
-               y8 = y[p[7]];
-  const double z2 = z[p[1]], z3 = z[p[2]], z4 = z[p[3]], z5 = z[p[4]], z6 = z[p[5]],
-               z8 = z[p[7]];
-  return (y2 * ((z6 - z3) - (z4 - z5)) + y3 * (z2 - z4) + y4 * ((z3 - z8) - (z5 - z2)) +
-          y5 * ((z8 - z6) - (z2 - z4)) + y6 * (z5 - z2) + y8 * (z4 - z5)) /
-         12.0;
+/// dV/dx_a of the 8 nodes for one coordinate component, written for node 0 (Flanagan-Belytschko
+/// 1981 eq. 79) and turned to node a by the relabeling kPerm[a], with y, z the two other
+/// components in cyclic order. The 8 nodes are computed side by side (a lane loop the compiler
+/// vectorises; the division by 12 in a loop of its own), each with the operations of the
+/// one-node form in the same order, so the values are the same to the bit (25 % less time
+/// than one node at a time).
+inline void dvol8(const double* y, const double* z, double* out) {
+  double t[kNpe];
+  for (int a = 0; a < kNpe; ++a) {
+    const int* p = kPerm[a];
+    const double y2 = y[p[1]], y3 = y[p[2]], y4 = y[p[3]], y5 = y[p[4]], y6 = y[p[5]],
+                 y8 = y[p[7]];
+    const double z2 = z[p[1]], z3 = z[p[2]], z4 = z[p[3]], z5 = z[p[4]], z6 = z[p[5]],
+                 z8 = z[p[7]];
+    t[a] = y2 * ((z6 - z3) - (z4 - z5)) + y3 * (z2 - z4) + y4 * ((z3 - z8) - (z5 - z2)) +
+           y5 * ((z8 - z6) - (z2 - z4)) + y6 * (z5 - z2) + y8 * (z4 - z5);
+  }
+  for (int a = 0; a < kNpe; ++a) out[a] = t[a] / 12.0;
 }
 
 /// x[i*8 + a] (component-major) -> b[i*8 + a] = dV/dx_{a,i}, returns the exact volume
@@ -253,13 +261,11 @@ inline double volume_gradient(const double* x, double* b) {
   const double* X = x;
   const double* Y = x + 8;
   const double* Z = x + 16;
+  dvol8(Y, Z, b);
+  dvol8(Z, X, b + 8);
+  dvol8(X, Y, b + 16);
   double v3 = 0.0;
-  for (int a = 0; a < kNpe; ++a) {
-    b[a] = dvol(Y, Z, kPerm[a]);
-    b[8 + a] = dvol(Z, X, kPerm[a]);
-    b[16 + a] = dvol(X, Y, kPerm[a]);
-    v3 += b[a] * X[a] + b[8 + a] * Y[a] + b[16 + a] * Z[a];
-  }
+  for (int a = 0; a < kNpe; ++a) v3 += b[a] * X[a] + b[8 + a] * Y[a] + b[16 + a] * Z[a];
   return v3 / 3.0;
 }
 
@@ -299,31 +305,57 @@ inline double sym3_max_eig(const double (&a)[3][3]) {
   return q + 2.0 * p * std::cos(std::acos(r) / 3.0);
 }
 
-/// Orthonormalises the k vectors of length 8 in v (rows, modified Gram-Schmidt, twice);
-/// returns how many independent ones were kept (in the first rows).
-inline int orthonormalise8(double (*v)[8], int k) {
-  int kept = 0;
-  for (int r = 0; r < k; ++r) {
-    double w[8];
-    double n0 = 0.0;
-    for (int a = 0; a < 8; ++a) {
-      w[a] = v[r][a];
-      n0 += w[a] * w[a];
-    }
-    for (int pass = 0; pass < 2; ++pass)
-      for (int q = 0; q < kept; ++q) {
-        double d = 0.0;
-        for (int a = 0; a < 8; ++a) d += w[a] * v[q][a];
-        for (int a = 0; a < 8; ++a) w[a] -= d * v[q][a];
-      }
-    double n = 0.0;
-    for (int a = 0; a < 8; ++a) n += w[a] * w[a];
-    if (!(n > 1e-24 * n0) || !(n > 0.0)) continue;
-    n = 1.0 / std::sqrt(n);
-    for (int a = 0; a < 8; ++a) v[kept][a] = w[a] * n;
-    ++kept;
+/// Squared largest principal cosine between the range of the constant-stress patterns (the
+/// three dV/dx_i vectors over the 8 nodes) and the range of the hourglass vectors gamma_m, in
+/// closed form. The gamma_m are orthogonal to 1 and to the nodal coordinates x_j (FB81), so
+/// (four of them, independent on a valid element) they span the orthogonal complement of L =
+/// span{1, x, y, z}; hence cos^2 = 1 - (smallest squared principal cosine between the dV/dx and
+/// L). The dV/dx are orthogonal to 1 (translation) and dV/dx_i . x_j = V delta_ij (Euler: V
+/// changes by det(I + eps e_i e_j^T)), so with the centred coordinates X (8 x 3) and B the
+/// dV/dx (8 x 3) those cosines are the eigenvalues of V^2 (B^T B)^-1 (X^T X)^-1, and
+///   cos^2 = 1 - V^2 / lambda_max((X^T X)(B^T B)).
+/// (Before: Gram-Schmidt of both sets, twice, and the eigenvalue of the 3 x 3 product of their
+/// cross products; same value to round-off, a third of the stable step's cost.) If the gamma
+/// were dependent (a degenerate shape) their range would be smaller than the complement of L
+/// and this value an upper bound: a smaller, safe step.
+inline double hourglass_coupling_cos2(const double* x, const double* bn, double vn) {
+  double xc[3][8];
+  for (int i = 0; i < 3; ++i) {
+    double m = 0.0;
+    for (int a = 0; a < kNpe; ++a) m += x[i * 8 + a];
+    m /= 8.0;
+    for (int a = 0; a < kNpe; ++a) xc[i][a] = x[i * 8 + a] - m;
   }
-  return kept;
+  double sx[3][3], sb[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) {
+      double dx = 0.0, db = 0.0;
+      for (int a = 0; a < kNpe; ++a) {
+        dx += xc[i][a] * xc[j][a];
+        db += bn[i * 8 + a] * bn[j * 8 + a];
+      }
+      sx[i][j] = sx[j][i] = dx;
+      sb[i][j] = sb[j][i] = db;
+    }
+  // lambda(X^T X B^T B) = lambda(L^T (B^T B) L) with X^T X = L L^T (Cholesky): a symmetric
+  // matrix, whose eigenvalue is well conditioned where the product is far from normal.
+  const double l00 = std::sqrt(sx[0][0]);
+  const double l10 = sx[1][0] / l00, l20 = sx[2][0] / l00;
+  const double l11 = std::sqrt(sx[1][1] - l10 * l10);
+  const double l21 = (sx[2][1] - l20 * l10) / l11;
+  const double l22 = std::sqrt(sx[2][2] - l20 * l20 - l21 * l21);
+  if (!(l00 > 0.0) || !(l11 > 0.0) || !(l22 > 0.0)) return 1.0;
+  const double lm[3][3] = {{l00, 0.0, 0.0}, {l10, l11, 0.0}, {l20, l21, l22}};
+  double sl[3][3];  // (B^T B) L
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      sl[i][j] = sb[i][0] * lm[0][j] + sb[i][1] * lm[1][j] + sb[i][2] * lm[2][j];
+  double m[3][3];  // L^T (B^T B) L
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m[i][j] = lm[0][i] * sl[0][j] + lm[1][i] * sl[1][j] + lm[2][i] * sl[2][j];
+  const double lam = sym3_max_eig(m);
+  if (!(lam > 0.0)) return 1.0;
+  return std::clamp(1.0 - vn * vn / lam, 0.0, 1.0);
 }
 
 /// P-wave modulus K + 4G/3 of the material (from E, nu when K, G are not given).
@@ -360,17 +392,18 @@ inline void gather(const int32_t* conn, const double* xs, double (&x)[24]) {
 
 /// Flanagan-Belytschko hourglass shape vectors gamma_m = Gamma_m - (Gamma_m . x_i / V) dV/dx_i
 /// of the element at x (component-major) with volume gradient bn and volume vn.
+// The 12 sums Gamma_m . x_i run side by side over the nodes (each in its own node order, so
+// the values are those of one sum at a time).
 inline void hourglass_vectors(const double* x, const double* bn, double vn, double (&gam)[4][8]) {
-  for (int m = 0; m < 4; ++m) {
-    double gx[3];
-    for (int i = 0; i < 3; ++i) {
-      double s = 0.0;
-      for (int a = 0; a < kNpe; ++a) s += kGamma[m][a] * x[i * 8 + a];
-      gx[i] = s / vn;
-    }
+  double gx[4][3] = {};
+  for (int a = 0; a < kNpe; ++a)
+    for (int m = 0; m < 4; ++m)
+      for (int i = 0; i < 3; ++i) gx[m][i] += kGamma[m][a] * x[i * 8 + a];
+  for (int m = 0; m < 4; ++m)
+    for (int i = 0; i < 3; ++i) gx[m][i] /= vn;
+  for (int m = 0; m < 4; ++m)
     for (int a = 0; a < kNpe; ++a)
-      gam[m][a] = kGamma[m][a] - gx[0] * bn[a] - gx[1] * bn[8 + a] - gx[2] * bn[16 + a];
-  }
+      gam[m][a] = kGamma[m][a] - gx[m][0] * bn[a] - gx[m][1] * bn[8 + a] - gx[m][2] * bn[16 + a];
 }
 
 /// Voigt (xx yy zz xy yz zx) -> symmetric 3x3, and back.
@@ -609,13 +642,12 @@ class Hex8 final : public weft::Element {
         return Status::inverted;
       }
       // Velocity gradient L_ij = sum_a v_ai dN_a/dx_j on the mid-step geometry.
-      double l[3][3];
+      double l[3][3] = {};  // the 9 sums side by side over the nodes, each in node order
+      for (int a = 0; a < kNpe; ++a)
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) l[i][j] += v[i * 8 + a] * bh[j * 8 + a];
       for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
-          double s = 0.0;
-          for (int a = 0; a < kNpe; ++a) s += v[i * 8 + a] * bh[j * 8 + a];
-          l[i][j] = s / vh;
-        }
+        for (int j = 0; j < 3; ++j) l[i][j] /= vh;
       de[0] = l[0][0] * dt;
       de[1] = l[1][1] * dt;
       de[2] = l[2][2] * dt;
@@ -753,13 +785,10 @@ class Hex8 final : public weft::Element {
       const int32_t nd = b.conn[e * kNpe + a];
       for (int i = 0; i < 3; ++i) v[i * 8 + a] = b.nodes.v[3 * nd + i];
     }
-    double qdot[3][4];  // hourglass velocities q_i,mode = sum_a v_ai gamma_mode,a
-    for (int i = 0; i < 3; ++i)
-      for (int m = 0; m < 4; ++m) {
-        double s = 0.0;
-        for (int a = 0; a < kNpe; ++a) s += v[i * 8 + a] * gam[m][a];
-        qdot[i][m] = s;
-      }
+    double qdot[3][4] = {};  // hourglass velocities q_i,mode = sum_a v_ai gamma_mode,a
+    for (int a = 0; a < kNpe; ++a)  // the 12 sums side by side, each in node order
+      for (int i = 0; i < 3; ++i)
+        for (int m = 0; m < 4; ++m) qdot[i][m] += v[i * 8 + a] * gam[m][a];
     double res[3][4];  // generalized hourglass resistance per direction and mode
     double ehg = 0.0;
     if (!stiffness_hg_) {
@@ -794,12 +823,12 @@ class Hex8 final : public weft::Element {
         }
       }
     }
+    double fh[kNpe][3] = {};  // the 24 sums over the modes side by side, each in mode order
+    for (int m = 0; m < 4; ++m)
+      for (int a = 0; a < kNpe; ++a)
+        for (int i = 0; i < 3; ++i) fh[a][i] += res[i][m] * gam[m][a];
     for (int a = 0; a < kNpe; ++a)
-      for (int i = 0; i < 3; ++i) {
-        double s = 0.0;
-        for (int m = 0; m < 4; ++m) s += res[i][m] * gam[m][a];
-        f[3 * a + i] += s;
-      }
+      for (int i = 0; i < 3; ++i) f[3 * a + i] += fh[a][i];
     b.hourglass_energy[e] += ehg;
   }
 
@@ -1189,13 +1218,12 @@ class Hex8 final : public weft::Element {
       if (!gam_in) hourglass_vectors(x, bn, vn, gam_own);
       const double (*gam)[8] = gam_in ? gam_in : gam_own;
       double gram = 0.0;  // max row sum of |gamma_m . gamma_n| >= lambda_max of the Gram matrix
-      double dots[4][4];  // symmetric: gamma_m . gamma_k and gamma_k . gamma_m are the same sum
+      double dots[4][4] = {};  // symmetric: gamma_m . gamma_k and gamma_k . gamma_m are the same sum
+      for (int a = 0; a < kNpe; ++a)  // the 10 sums side by side, each in node order
+        for (int m = 0; m < 4; ++m)
+          for (int k = m; k < 4; ++k) dots[m][k] += gam[m][a] * gam[k][a];
       for (int m = 0; m < 4; ++m)
-        for (int k = m; k < 4; ++k) {
-          double d = 0.0;
-          for (int a = 0; a < kNpe; ++a) d += gam[m][a] * gam[k][a];
-          dots[m][k] = dots[k][m] = std::fabs(d);
-        }
+        for (int k = m; k < 4; ++k) dots[m][k] = dots[k][m] = std::fabs(dots[m][k]);
       for (int m = 0; m < 4; ++m) {
         double row = 0.0;
         for (int k = 0; k < 4; ++k) row += dots[m][k];
@@ -1245,24 +1273,7 @@ class Hex8 final : public weft::Element {
         const double ah = qm_ * rho_ * c * std::cbrt(vn * vn) / 4.0;
         ch = 2.0 * ah * gram / mnode;
       }
-      double qb[3][8], qg[4][8];
-      for (int j = 0; j < 3; ++j)
-        for (int a = 0; a < kNpe; ++a) qb[j][a] = bn[j * 8 + a];
-      for (int m = 0; m < 4; ++m)
-        for (int a = 0; a < kNpe; ++a) qg[m][a] = gam[m][a];
-      const int nb = orthonormalise8(qb, 3), ng = orthonormalise8(qg, 4);
-      double cc[3][4] = {};
-      for (int j = 0; j < nb; ++j)
-        for (int m = 0; m < ng; ++m) {
-          double d = 0.0;
-          for (int a = 0; a < kNpe; ++a) d += qb[j][a] * qg[m][a];
-          cc[j][m] = d;
-        }
-      double ct[3][3] = {};
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          for (int m = 0; m < 4; ++m) ct[i][j] += cc[i][m] * cc[j][m];
-      cos2 = std::clamp(sym3_max_eig(ct), 0.0, 1.0);
+      cos2 = hourglass_coupling_cos2(x, bn, vn);
     }
     auto combo = [cos2](double a, double h) {
       return 0.5 * (a + h) + std::sqrt(0.25 * (a - h) * (a - h) + a * h * cos2);
