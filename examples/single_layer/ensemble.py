@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Aggregate the members of a single-layer ensemble (ensemble.sh) into per-cell fractions.
 
-    /usr/bin/python3 ensemble.py OUT [--out FILE] [--json FILE] [--md FILE]
+    /usr/bin/python3 ensemble.py OUT [OUT ...] [--out FILE] [--json FILE] [--md FILE]
 
-OUT holds one folder per cell, fss<FSS>_fsk<FSK>/, with one folder per member, m<i>/, in which
+Each OUT (several: ensemble.sh runs whose cells are aggregated together, e.g. one per layer
+library; a cell's member found in two of them is an error) holds one folder per cell, fss<FSS>_fsk<FSK>/, with one folder per member, m<i>/, in which
 member.json (how ensemble.sh perturbed it) and run/summary.json (weft-post single-layer) lie.
 A member folder without member.json has not finished (ensemble.sh writes it after run.sh
 succeeded) and is listed as pending, not counted. Writes the aggregate as JSON to --out and
@@ -12,7 +13,9 @@ succeeded) and is listed as pending, not counted. Writes the aggregate as JSON t
 Per cell: the fraction of members that break 0, 1, 2, 3, 4, 5+ yarns (weft-post's count of the
 quarter model, the study's Fig. 14 count), the sequences and how often each came, ti / tp
 (first and last break, us) over the members that broke at least one yarn, the perforated
-fraction and the bullet's velocity at the end. Standard library only, so the bookkeeping test
+fraction, the bullet's velocity at the end and the energy balance (glstat's total / initial
+ratio, its worst departure from 1, and the absorbed energy). With more than one FSs or FSk, the
+Markdown also has the map: the members' counts per FSs x FSk. Standard library only, so the bookkeeping test
 (tests/tools/test_ensemble.py) runs anywhere.
 """
 import argparse
@@ -51,6 +54,11 @@ def member_record(meta, summary, where):
     if count > 0 and (summary.get('ti') is None or summary.get('tp') is None):
         raise EnsembleError(f'{where}: {count} yarns broken but ti / tp missing')
     us = lambda t: None if t is None else t * 1e6
+    mm = lambda z: None if z is None else z * 1e3
+    en = summary.get('energy') if isinstance(summary.get('energy'), dict) else {}
+    lo, hi = en.get('energy_ratio_min'), en.get('energy_ratio_max')
+    # The energy error as LS-DYNA analysts read glstat: the worst |total / initial - 1| over the run.
+    err = None if lo is None or hi is None else max(abs(lo - 1.0), abs(hi - 1.0))
     return {
         'fss': float(meta['fss']), 'fsk': float(meta['fsk']), 'member': int(meta['member']),
         'rel': meta.get('rel'), 'vz': float(meta['vz']),
@@ -61,6 +69,9 @@ def member_record(meta, summary, where):
         't_through_us': us(summary.get('t_through')),
         'v_end': summary.get('residual_velocity'),
         'eroded_yarn_elements': summary.get('eroded_yarn_elements'),
+        'zi_mm': mm(summary.get('zi')), 'zp_mm': mm(summary.get('zp')),
+        'energy_ratio_min': lo, 'energy_ratio_max': hi, 'energy_error': err,
+        'absorbed_J': en.get('absorbed'),
     }
 
 
@@ -101,6 +112,9 @@ def aggregate(records, study=None):
             't_first_erosion_us': stats([m['t_first_erosion_us'] for m in ms
                                          if m.get('t_first_erosion_us') is not None]),
             'v_end': stats([m['v_end'] for m in ms if m['v_end'] is not None]),
+            'energy_error': stats([m['energy_error'] for m in ms
+                                   if m.get('energy_error') is not None]),
+            'absorbed_J': stats([m['absorbed_J'] for m in ms if m.get('absorbed_J') is not None]),
         }
         if study and fsk in study:
             s = study[fsk]
@@ -108,6 +122,18 @@ def aggregate(records, study=None):
             cell['fraction_as_study'] = (hist.get(bin_of(s['broken']), 0) / n)
         out.append(cell)
     return {'bins': BINS, 'cells': out}
+
+
+def read_outs(roots):
+    """read_out over several OUT folders, together. A pending member is named with its OUT when
+    there is more than one, so that it can be found."""
+    records, pending, study = [], [], {}
+    for root in roots:
+        r, p, s = read_out(root)
+        records += r
+        pending += p if len(roots) == 1 else [os.path.join(root, x) for x in p]
+        study.update(s)
+    return records, pending, study
 
 
 def read_out(root):
@@ -150,10 +176,36 @@ def fmt_stats(s):
     return f"{s['min']:.2f} / {s['median']:.2f} / {s['max']:.2f}"
 
 
+def count_map(agg, records):
+    """The friction map: one row per FSs, one column per FSk, each cell the members' broken-yarn
+    counts in member order ('-' where the cell has no member)."""
+    fss = sorted({c['fss'] for c in agg['cells']})
+    fsk = sorted({c['fsk'] for c in agg['cells']})
+    by = {(c['fss'], c['fsk']): c for c in agg['cells']}
+    counts = {}
+    for m in records:
+        counts.setdefault((m['fss'], m['fsk']), []).append((m['member'], m['broken']))
+    lines = ['| FSs \\ FSk | ' + ' | '.join(f'{k:g}' for k in fsk) + ' |',
+             '|---|' + '---|' * len(fsk)]
+    for s in fss:
+        row = []
+        for k in fsk:
+            if (s, k) not in by:
+                row.append('-')
+            else:
+                row.append(', '.join(str(b) for _, b in sorted(counts.get((s, k), []))))
+        lines.append(f'| {s:g} | ' + ' | '.join(row) + ' |')
+    return lines
+
+
 def markdown(agg, records, pending):
-    lines = ['| FSs | FSk | N | 0 | 1 | 2 | 3 | 4 | 5+ | study | ti us min / median / max | '
-             'tp us min / median / max | first erosion us (members) | perforated | sequences (members) |',
-             '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|']
+    lines = []
+    if len({c['fss'] for c in agg['cells']}) > 1 or len({c['fsk'] for c in agg['cells']}) > 1:
+        lines += ['Broken yarns per member (member 0, 1, ...):', ''] + count_map(agg, records) + ['']
+    lines += ['| FSs | FSk | N | 0 | 1 | 2 | 3 | 4 | 5+ | study | ti us min / median / max | '
+             'tp us min / median / max | first erosion us (members) | perforated | sequences (members) | '
+             'v at end m/s min / median / max | energy error max |',
+             '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|']
     for c in agg['cells']:
         fr = ' | '.join(f"{c['count_fraction'][b]:.2f}" if c['count_members'][b] else '0'
                         for b in BINS)
@@ -165,17 +217,21 @@ def markdown(agg, records, pending):
         lines.append(f"| {c['fss']:g} | {c['fsk']:g} | {c['members']} | {fr} | {sts} | "
                      f"{fmt_stats(c['ti_us'])} | {fmt_stats(c['tp_us'])} | "
                      f"{fe} | "
-                     f"{c['perforated_fraction']:.2f} | {seqs} |")
+                     f"{c['perforated_fraction']:.2f} | {seqs} | {fmt_stats(c['v_end'])} | "
+                     f"{'-' if c['energy_error'] is None else format(c['energy_error']['max'], '.1e')} |")
     lines += ['', '| FSs | FSk | member | vz m/s | broken | sequence | ti us | tp us | '
-              'first erosion us | eroded yarn elements | perforated (t_through us) | v at end m/s |',
-              '|---|---|---|---|---|---|---|---|---|---|---|---|']
+              'first erosion us | eroded yarn elements | perforated (t_through us) | v at end m/s | '
+              'absorbed J | energy error |',
+              '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|']
     f2 = lambda x: '-' if x is None else f'{x:.2f}'
+    fx = lambda x: '-' if x is None else f'{x:.1e}'
     for r in sorted(records, key=lambda r: (r['fss'], r['fsk'], r['member'])):
         perf = f"yes ({r['t_through_us']:.0f})" if r['perforated'] and r['t_through_us'] else (
             'yes' if r['perforated'] else 'no')
         lines.append(f"| {r['fss']:g} | {r['fsk']:g} | {r['member']} | {r['vz']:.7g} | {r['broken']} | "
                      f"{r['sequence']} | {f2(r['ti_us'])} | {f2(r['tp_us'])} | {f2(r.get('t_first_erosion_us'))} | "
-                     f"{r.get('eroded_yarn_elements', '-')} | {perf} | {f2(r['v_end'])} |")
+                     f"{r.get('eroded_yarn_elements', '-')} | {perf} | {f2(r['v_end'])} | "
+                     f"{f2(r.get('absorbed_J'))} | {fx(r.get('energy_error'))} |")
     if pending:
         lines += ['', 'pending (not finished): ' + ', '.join(pending)]
     return '\n'.join(lines) + '\n'
@@ -183,20 +239,20 @@ def markdown(agg, records, pending):
 
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
-    ap.add_argument('root')
+    ap.add_argument('root', nargs='+')
     ap.add_argument('--out')
     ap.add_argument('--json')
     ap.add_argument('--md')
     a = ap.parse_args(argv)
     try:
-        records, pending, study = read_out(a.root)
+        records, pending, study = read_outs(a.root)
         if not records:
-            raise EnsembleError(f'{a.root}: no finished member (no fss*_fsk*/m*/member.json)')
+            raise EnsembleError(f'{", ".join(a.root)}: no finished member (no fss*_fsk*/m*/member.json)')
         agg = aggregate(records, study)
+        agg['members'] = sorted(records, key=lambda r: (r['fss'], r['fsk'], r['member']))
     except (EnsembleError, OSError, ValueError, KeyError) as e:
         print(f'ensemble.py: {e}', file=sys.stderr)
         return 2
-    agg['members'] = sorted(records, key=lambda r: (r['fss'], r['fsk'], r['member']))
     agg['pending'] = pending
     agg['perturbation'] = ('member i: bullet initial velocity vz * (1 + i * rel), member 0 '
                            'unperturbed (ensemble.sh)')

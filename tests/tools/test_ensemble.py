@@ -16,7 +16,7 @@ import ensemble  # noqa: E402
 
 
 def write_member(root, fss, fsk, i, count, ti=None, tp=None, perforated=False, v=250.0,
-                 finished=True, summary_fsk=None, study=None, first=None):
+                 finished=True, summary_fsk=None, study=None, first=None, energy=None):
     d = os.path.join(root, f'fss{fss}_fsk{fsk}', f'm{i}')
     os.makedirs(os.path.join(d, 'run'))
     seq = ' -> '.join(f'W{k}' for k in range(count)) if count else ''
@@ -26,6 +26,8 @@ def write_member(root, fss, fsk, i, count, ti=None, tp=None, perforated=False, v
          't_first_yarn_erosion': ti if first is None else first}
     if study:
         s['study'] = study
+    if energy:
+        s['energy'] = energy
     with open(os.path.join(d, 'run', 'summary.json'), 'w') as fh:
         json.dump(s, fh)
     if finished:
@@ -108,6 +110,39 @@ class Ensemble(unittest.TestCase):
         with self.assertRaises(ensemble.EnsembleError):  # broken yarns without ti
             ensemble.member_record({'fss': 0.2, 'fsk': 0.1, 'member': 0, 'vz': -300},
                                    {'broken_yarns': {'count': 2}, 'ti': None, 'tp': None}, 'x')
+
+    def test_energy_map_and_several_outs(self):
+        a, b = os.path.join(self.root, 'a'), os.path.join(self.root, 'b')
+        # glstat ratio 0.9999 .. 1.0002: the error is the larger departure, 2e-4.
+        write_member(a, 0, 0.1, 0, 3, 16e-6, 25e-6, perforated=True,
+                     energy={'energy_ratio_min': 0.9999, 'energy_ratio_max': 1.0002, 'absorbed': 6.5})
+        write_member(a, 0, 0.1, 1, 2, 20e-6, 27e-6, perforated=True,
+                     energy={'energy_ratio_min': 0.99995, 'energy_ratio_max': 1.0, 'absorbed': 8.0})
+        write_member(b, 0.2, 0, 0, 0)  # no energy block: none counted, no error
+        write_member(b, 0.2, 0, 1, 1, 1e-6, 2e-6, finished=False)
+        recs, pending, _ = ensemble.read_outs([a, b])
+        self.assertEqual(pending, [os.path.join(b, 'fss0.2_fsk0', 'm1')])
+        agg = ensemble.aggregate(recs)
+        c = {(x['fss'], x['fsk']): x for x in agg['cells']}
+        self.assertAlmostEqual(c[(0.0, 0.1)]['energy_error']['max'], 2e-4, places=12)
+        self.assertAlmostEqual(c[(0.0, 0.1)]['energy_error']['min'], 5e-5, places=12)
+        self.assertAlmostEqual(c[(0.0, 0.1)]['absorbed_J']['median'], 7.25, places=12)
+        self.assertIsNone(c[(0.2, 0.0)]['energy_error'])
+        # The map: rows FSs, columns FSk, members' counts in member order, '-' for no cell.
+        m = ensemble.count_map(agg, recs)
+        self.assertEqual(m[0], '| FSs \\ FSk | 0 | 0.1 |')
+        self.assertEqual(m[2], '| 0 | - | 3, 2 |')
+        self.assertEqual(m[3], '| 0.2 | 0 | - |')
+        buf = io.StringIO()
+        with redirect_stdout(buf):
+            self.assertEqual(ensemble.main([a, b]), 0)
+        self.assertIn('| 0 | - | 3, 2 |', buf.getvalue())
+        self.assertIn('| 6.50 | 2.0e-04 |', buf.getvalue())
+        # The same member in two OUT folders is an error, not a silent pick.
+        write_member(b, 0, 0.1, 0, 3, 16e-6, 25e-6)
+        with redirect_stderr(io.StringIO()) as err, redirect_stdout(io.StringIO()):
+            self.assertEqual(ensemble.main([a, b]), 2)
+        self.assertIn('member 0 twice', err.getvalue())
 
     def test_empty_is_an_error(self):
         with redirect_stderr(io.StringIO()) as err:
