@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Aggregate the members of a single-layer ensemble (ensemble.sh) into per-cell fractions.
 
-    /usr/bin/python3 ensemble.py OUT [OUT ...] [--out FILE] [--json FILE] [--md FILE]
+    /usr/bin/python3 ensemble.py OUT [OUT ...] [--members-from FILE ...] [--out FILE] [--json FILE]
+                                 [--md FILE]
 
 Each OUT (several: ensemble.sh runs whose cells are aggregated together, e.g. one per layer
 library; a cell's member found in two of them is an error) holds one folder per cell, fss<FSS>_fsk<FSK>/, with one folder per member, m<i>/, in which
@@ -15,7 +16,10 @@ quarter model, the study's Fig. 14 count), the sequences and how often each came
 (first and last break, us) over the members that broke at least one yarn, the perforated
 fraction, the bullet's velocity at the end and the energy balance (glstat's total / initial
 ratio, its worst departure from 1, and the absorbed energy). With more than one FSs or FSk, the
-Markdown also has the map: the members' counts per FSs x FSk. Standard library only, so the bookkeeping test
+Markdown also has the map: the members' counts per FSs x FSk. --members-from adds the members
+of an earlier aggregate (its "members"), e.g. a cell run before whose member folders are gone;
+a member also found in an OUT must agree with it (count, sequence, ti, tp, velocity at the end)
+and is then taken once, from the OUT. Standard library only, so the bookkeeping test
 (tests/tools/test_ensemble.py) runs anywhere.
 """
 import argparse
@@ -170,6 +174,37 @@ def read_out(root):
     return records, pending, study
 
 
+SAME_KEYS = ('broken', 'sequence', 'ti_us', 'tp_us', 'v_end')
+
+
+def merge_members(records, earlier, where):
+    """records (from OUT folders) plus the member records of an earlier aggregate. A member in
+    both must be the same run (the same figures to round-off of the JSON), not a silent pick."""
+    have = {(r['fss'], r['fsk'], r['member']): r for r in records}
+    out = list(records)
+    for e in earlier:
+        for k in ('fss', 'fsk', 'member', 'vz', 'broken', 'sequence', 'ti_us', 'tp_us',
+                  'perforated', 'v_end'):
+            if k not in e:
+                raise EnsembleError(f'{where}: a member has no "{k}"')
+        bin_of(e['broken'])
+        key = (float(e['fss']), float(e['fsk']), int(e['member']))
+        if key in have:
+            r = have[key]
+            for k in SAME_KEYS:
+                a, b = r[k], e[k]
+                same = (a == b if not isinstance(a, float) or not isinstance(b, float)
+                        else abs(a - b) <= 1e-9 * max(1.0, abs(a)))
+                if not same:
+                    raise EnsembleError(f'{where}: FSs {key[0]:g} FSk {key[1]:g} member {key[2]}: '
+                                        f'{k} {b!r} there, {a!r} in the OUT folder')
+            continue
+        r = dict(e, fss=key[0], fsk=key[1], member=key[2], source=where)
+        have[key] = r
+        out.append(r)
+    return out
+
+
 def fmt_stats(s):
     if s is None:
         return '-'
@@ -240,12 +275,19 @@ def markdown(agg, records, pending):
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     ap.add_argument('root', nargs='+')
+    ap.add_argument('--members-from', action='append', default=[], metavar='FILE')
     ap.add_argument('--out')
     ap.add_argument('--json')
     ap.add_argument('--md')
     a = ap.parse_args(argv)
     try:
         records, pending, study = read_outs(a.root)
+        for f in a.members_from:
+            with open(f) as fh:
+                earlier = json.load(fh)
+            if not isinstance(earlier, dict) or not isinstance(earlier.get('members'), list):
+                raise EnsembleError(f'{f}: no "members" list (not an ensemble.py aggregate)')
+            records = merge_members(records, earlier['members'], f)
         if not records:
             raise EnsembleError(f'{", ".join(a.root)}: no finished member (no fss*_fsk*/m*/member.json)')
         agg = aggregate(records, study)

@@ -144,6 +144,40 @@ class Ensemble(unittest.TestCase):
             self.assertEqual(ensemble.main([a, b]), 2)
         self.assertIn('member 0 twice', err.getvalue())
 
+    def test_members_from_an_earlier_aggregate(self):
+        write_member(self.root, 0.2, 0.1, 0, 3, 16e-6, 25e-6, perforated=True, v=291.5)
+        earlier = os.path.join(self.tmp.name, 'earlier.json')
+        with redirect_stdout(io.StringIO()):
+            self.assertEqual(ensemble.main([self.root, '--out', earlier]), 0)
+        with open(earlier) as fh:
+            agg = json.load(fh)
+        # Member 1 of the earlier run, whose folder is gone; member 0 is in both and agrees.
+        m1 = dict(agg['members'][0], member=1, vz=-300.0003, broken=2, sequence='W0 -> W1')
+        agg['members'].append(m1)
+        with open(earlier, 'w') as fh:
+            json.dump(agg, fh)
+        out = os.path.join(self.tmp.name, 'merged.json')
+        with redirect_stdout(io.StringIO()):
+            self.assertEqual(ensemble.main([self.root, '--members-from', earlier, '--out', out]), 0)
+        with open(out) as fh:
+            merged = json.load(fh)
+        self.assertEqual([m['member'] for m in merged['members']], [0, 1])
+        self.assertEqual(merged['cells'][0]['count_members']['2'], 1)
+        self.assertEqual(merged['cells'][0]['count_members']['3'], 1)
+        self.assertEqual(merged['members'][1]['source'], earlier)
+        # A member in both that does not agree is an error naming the figure.
+        agg['members'][0]['tp_us'] = 26.0
+        with open(earlier, 'w') as fh:
+            json.dump(agg, fh)
+        with redirect_stderr(io.StringIO()) as err, redirect_stdout(io.StringIO()):
+            self.assertEqual(ensemble.main([self.root, '--members-from', earlier]), 2)
+        self.assertIn('tp_us', err.getvalue())
+        with open(earlier, 'w') as fh:
+            json.dump({'cells': []}, fh)
+        with redirect_stderr(io.StringIO()) as err, redirect_stdout(io.StringIO()):
+            self.assertEqual(ensemble.main([self.root, '--members-from', earlier]), 2)
+        self.assertIn('no "members"', err.getvalue())
+
     def test_empty_is_an_error(self):
         with redirect_stderr(io.StringIO()) as err:
             self.assertEqual(ensemble.main([self.root]), 2)
