@@ -254,17 +254,18 @@ def markdown(agg, records, pending):
                      f"{fe} | "
                      f"{c['perforated_fraction']:.2f} | {seqs} | {fmt_stats(c['v_end'])} | "
                      f"{'-' if c['energy_error'] is None else format(c['energy_error']['max'], '.1e')} |")
-    lines += ['', '| FSs | FSk | member | vz m/s | broken | sequence | ti us | tp us | '
+    lines += ['', '| FSs | FSk | member | vz m/s | broken | sequence | ti us | tp us | zi mm | zp mm | '
               'first erosion us | eroded yarn elements | perforated (t_through us) | v at end m/s | '
               'absorbed J | energy error |',
-              '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|']
+              '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|']
     f2 = lambda x: '-' if x is None else f'{x:.2f}'
     fx = lambda x: '-' if x is None else f'{x:.1e}'
     for r in sorted(records, key=lambda r: (r['fss'], r['fsk'], r['member'])):
         perf = f"yes ({r['t_through_us']:.0f})" if r['perforated'] and r['t_through_us'] else (
             'yes' if r['perforated'] else 'no')
         lines.append(f"| {r['fss']:g} | {r['fsk']:g} | {r['member']} | {r['vz']:.7g} | {r['broken']} | "
-                     f"{r['sequence']} | {f2(r['ti_us'])} | {f2(r['tp_us'])} | {f2(r.get('t_first_erosion_us'))} | "
+                     f"{r['sequence']} | {f2(r['ti_us'])} | {f2(r['tp_us'])} | {f2(r.get('zi_mm'))} | {f2(r.get('zp_mm'))} | "
+                     f"{f2(r.get('t_first_erosion_us'))} | "
                      f"{r.get('eroded_yarn_elements', '-')} | {perf} | {f2(r['v_end'])} | "
                      f"{f2(r.get('absorbed_J'))} | {fx(r.get('energy_error'))} |")
     if pending:
