@@ -7,7 +7,8 @@
 // length measurements can resolve is the finding.
 // Environment (so a shared machine can run it on idle CPU without editing the test):
 // WEFT_GAP_SELFTEST_WORKERS (weft processes at a time, default 2), WEFT_GAP_SELFTEST_EFFECTS
-// (comma list of withheld effects, default the [selftest] / every physical effect) and
+// (comma list of withheld effects, default the [selftest] / every physical effect; none: the
+// controls only) and
 // WEFT_GAP_SELFTEST_CONTROLS (comma list of null, pair, out_of_catalogue, or none),
 // WEFT_GAP_SELFTEST_DIR (the folder of its run cache, run folders and report.json; default
 // build/test_gap_selftest_long: point it at a folder outside the build to keep the runs) and
@@ -49,7 +50,11 @@ TEST(GapSelftestLong, TaylorBarScores) {
       if (!x.empty()) out.push_back(x);
     return out;
   };
-  if (const char* e = std::getenv("WEFT_GAP_SELFTEST_EFFECTS")) o.effects = list(e);
+  if (const char* e = std::getenv("WEFT_GAP_SELFTEST_EFFECTS")) {
+    o.effects = list(e);
+    // "none": the controls alone (the pair control still takes its effects from [selftest] pair)
+    if (o.effects == std::vector<std::string>{"none"}) o.effects.clear(), o.effect_trials = false;
+  }
   if (const char* k = std::getenv("WEFT_GAP_SELFTEST_CONTROLS")) {
     o.controls.clear();
     for (const auto& x : list(k))

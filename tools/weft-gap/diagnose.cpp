@@ -261,8 +261,36 @@ class Engine {
     if (c_.settings.surrogate && !vars.empty()) return calibrate_surrogate(vars, fixed, real_fit);
     Fit f;
     f.vars = vars;
+    VectorXd x, r;
+    MatrixXd J;
+    if (!lm(vars, vars, fixed, x, r, J)) {
+      f.error = "runs at the starting values failed or gave no value" + because();
+      return f;
+    }
+    finish(f, vars, fixed, x, J, real_fit);
+    return f;
+  }
+
+  // The calibration split's chi^2 at the best `vars` with `fixed` held (a point of a profile):
+  // no answer is run, the value is the one the iterations reached, on the same footing (the
+  // design lattice of `lattice_vars`, or real runs without one) as every other profile point.
+  // NaN when the runs failed.
+  double profile_chi2(const std::vector<ParamRange>& vars, const std::vector<ParamRange>& lattice_vars,
+                      const Config& fixed, std::map<std::string, double>& values) {
+    VectorXd x, r;
+    MatrixXd J;
+    if (!lm(vars, lattice_vars, fixed, x, r, J)) return kNaN;
+    for (size_t i = 0; i < vars.size(); ++i) values[vars[i].name] = to_phys(vars[i], x[static_cast<Eigen::Index>(i)]);
+    return r.squaredNorm();
+  }
+
+  // Bounded Levenberg-Marquardt over `vars` from their start values; the model is evaluated on
+  // the design lattice of `lattice_vars` (vars, or vars plus parameters held fixed on lattice
+  // nodes). false: the runs at the start failed.
+  bool lm(const std::vector<ParamRange>& vars, const std::vector<ParamRange>& lattice_vars, const Config& fixed,
+          VectorXd& x, VectorXd& r, MatrixXd& J) {
     const auto p = static_cast<Eigen::Index>(vars.size());
-    VectorXd x(p);
+    x.resize(p);
     for (Eigen::Index i = 0; i < p; ++i) x[i] = to_x(vars[i], vars[i].start);
     const double h = c_.settings.fd_step;
     auto jac_at = [&](const VectorXd& x0, VectorXd& r0, MatrixXd& J) -> bool {
@@ -274,19 +302,14 @@ class Engine {
         xi[i] += step[i];
         cfgs.push_back(merge(fixed, values_config(vars, xi)));
       }
-      const auto g = eval_design(cfgs, vars, cal_cases());
+      const auto g = eval_design(cfgs, lattice_vars, cal_cases());
       direct_configs += static_cast<long long>(cfgs.size());
       r0 = residual(g[0], true);
       J.resize(r0.size(), p);
       for (Eigen::Index i = 0; i < p; ++i) J.col(i) = (residual(g[i + 1], true) - r0) / step[i];
       return r0.allFinite() && J.allFinite();
     };
-    VectorXd r;
-    MatrixXd J;
-    if (!jac_at(x, r, J)) {
-      f.error = "runs at the starting values failed or gave no value" + because();
-      return f;
-    }
+    if (!jac_at(x, r, J)) return false;
     double lambda = 1e-2, cost = r.squaredNorm();
     for (int it = 0; it < 30; ++it) {
       const MatrixXd H = J.transpose() * J;
@@ -309,8 +332,7 @@ class Engine {
         if (lambda > 1e8) break;
       }
     }
-    finish(f, vars, fixed, x, J, real_fit);
-    return f;
+    return true;
   }
 
   void finish(Fit& f, const std::vector<ParamRange>& vars, const Config& fixed, const VectorXd& x,
@@ -866,6 +888,120 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
   };
   std::vector<Attr> at;
   const double lr_min = chi2_quantile(1 - alpha, 1);
+  // The 95 % interval of an attributed physical effect's parameter is its profile-likelihood
+  // interval (issue 12), not the linearised one: the calibration split's chi^2 with the effect's
+  // parameter held at each node k / N of its prior (scaled coordinate; N = 1 / design_step, else
+  // 8) and at the fitted value, the baseline re-calibrated at each point; inside where chi^2 -
+  // its minimum <= chi2_{1, 0.95} = 3.84 (Wilks), edges interpolated linearly between points.
+  // Why: where the effect trades against a baseline parameter (Cowper-Symonds SRC against SIGY
+  // on a narrow speed series) the Jacobian at the fit is nearly singular and a response that
+  // flattens along a log prior makes the linearised interval the whole prior whatever the data;
+  // the profile asks the question the interval answers ("which values can the data not rule
+  // out, the baseline re-tuned?") directly, and says when an end of the prior stays allowed
+  // (open_low / open_high). It is only as fine as its points; a hull over a disjoint set is
+  // flagged (disjoint).
+  auto profile_interval = [&](const Effect& e, const Fit& f) -> json {
+    const ParamRange& p = e.params.front();
+    Eigen::Index ip = -1;
+    for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(f.vars.size()); ++i)
+      if (f.vars[i].name == p.name) ip = i;
+    if (ip < 0) return json();
+    const int N = c.settings.design_step > 0 ? static_cast<int>(std::lround(1 / c.settings.design_step)) : 8;
+    const double q = chi2_quantile(0.95, 1);
+    std::vector<ParamRange> lat = c.baseline;
+    lat.push_back(p);
+    struct Pt {
+      double x, chi2;
+      std::map<std::string, double> base;
+    };
+    std::vector<Pt> pts;
+    // From the fit outwards, each point's baseline starting at its neighbour's answer, so that
+    // the re-tune follows the valley instead of restarting from the far end of the prior.
+    auto point = [&](double x, const std::map<std::string, double>& start) {
+      std::vector<ParamRange> vars = c.baseline;
+      for (auto& v : vars) v.start = start.at(v.name);
+      Config fixed = switch_on(e);
+      fixed.params[p.name] = to_phys(p, x);
+      std::map<std::string, double> vals;
+      const double chi = en.profile_chi2(vars, lat, fixed, vals);
+      pts.push_back({x, chi, vals});
+      return std::isfinite(chi) ? vals : start;
+    };
+    std::map<std::string, double> from0;
+    for (const auto& b : c.baseline) from0[b.name] = f.values.at(b.name);
+    const double xf = f.x[ip];
+    point(xf, from0);
+    const int k0 = static_cast<int>(std::floor(xf * N));
+    auto from = from0;
+    for (int k = std::min(k0 + 1, N); k <= N; ++k)
+      if (std::abs(static_cast<double>(k) / N - xf) > 1e-12) from = point(static_cast<double>(k) / N, from);
+    from = from0;
+    for (int k = std::min(k0, N); k >= 0; --k)
+      if (std::abs(static_cast<double>(k) / N - xf) > 1e-12) from = point(static_cast<double>(k) / N, from);
+    double cmin = std::numeric_limits<double>::infinity();
+    std::vector<std::pair<double, double>> ok;  // (x, delta chi^2) of the points whose runs worked
+    // Where the points cross the threshold: sqrt(delta chi^2) interpolated linearly between the
+    // last point inside and the first outside (exact for a quadratic profile; the chord of delta
+    // chi^2 itself lies above a convex profile and would put the edge too close to the minimum).
+    auto edges = [&](double& lo, double& hi, size_t& i0, size_t& i1) {
+      std::sort(pts.begin(), pts.end(), [](const Pt& a, const Pt& b) { return a.x < b.x; });
+      ok.clear();
+      cmin = std::numeric_limits<double>::infinity();
+      for (const auto& t : pts)
+        if (std::isfinite(t.chi2)) cmin = std::min(cmin, t.chi2);
+      for (const auto& t : pts)
+        if (std::isfinite(t.chi2)) ok.push_back({t.x, t.chi2 - cmin});
+      if (ok.empty()) return false;
+      i0 = 0, i1 = ok.size() - 1;
+      while (ok[i0].second > q) ++i0;  // the minimum (delta 0) is inside: both loops stop
+      while (ok[i1].second > q) --i1;
+      auto cross = [&](size_t in, size_t outp) {
+        const double si = std::sqrt(ok[in].second), so = std::sqrt(ok[outp].second), sq = std::sqrt(q);
+        return ok[in].first + (sq - si) / (so - si) * (ok[outp].first - ok[in].first);
+      };
+      lo = i0 == 0 ? ok[0].first : cross(i0, i0 - 1);
+      hi = i1 + 1 == ok.size() ? ok.back().first : cross(i1, i1 + 1);
+      return true;
+    };
+    double lo = 0, hi = 1;
+    size_t i0 = 0, i1 = 0;
+    if (edges(lo, hi, i0, i1)) {
+      // One more point at each closed edge (its baseline started from the nearest point's
+      // answer), then the edges again: the nodes alone fix an edge only to within a cell.
+      std::vector<std::pair<double, std::map<std::string, double>>> more;
+      auto base_at = [&](double x) {
+        const Pt* best = nullptr;
+        for (const auto& t : pts)
+          if (std::isfinite(t.chi2) && (!best || std::abs(t.x - x) < std::abs(best->x - x))) best = &t;
+        return best ? best->base : from0;
+      };
+      if (i0 > 0) more.push_back({lo, base_at(lo)});
+      if (i1 + 1 < ok.size()) more.push_back({hi, base_at(hi)});
+      for (const auto& [x, b] : more) point(x, b);
+      if (!more.empty()) edges(lo, hi, i0, i1);
+    }
+    json jp = json::array();
+    for (const auto& t : pts) {
+      json jt = {{"value", to_phys(p, t.x)}, {"x", t.x}, {"baseline", t.base}};
+      if (std::isfinite(t.chi2)) {
+        jt["chi2_calibration"] = t.chi2;
+        jt["delta_chi2"] = t.chi2 - cmin;
+      } else {
+        jt["error"] = "runs failed" + en.because();
+      }
+      jp.push_back(jt);
+    }
+    json out = {{"param", p.name}, {"threshold", q}, {"points", jp}, {"nodes", N}};
+    if (ok.empty()) return out;
+    bool disjoint = false;
+    for (size_t i = i0; i <= i1; ++i) disjoint = disjoint || ok[i].second > q;
+    out["interval95"] = {to_phys(p, lo), to_phys(p, hi)};
+    out["open_low"] = i0 == 0 && ok[0].first <= 1e-12;
+    out["open_high"] = i1 + 1 == ok.size() && ok.back().first >= 1 - 1e-12;
+    out["disjoint"] = disjoint;
+    out["width_prior_fraction"] = hi - lo;
+    return out;
+  };
   int taken = 0;
   en.stage = "attribution";
   auto attribute = [&](const Screen& s, bool partial) {
@@ -908,13 +1044,25 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
         break;
       }
   json ja = json::array();
+  en.stage = "profile interval";
   for (const auto& a : at) {
     json pv = json::object();
     for (Eigen::Index i = 0; i < a.f.x.size(); ++i) {
       const auto& p = a.f.vars[i];
       const double s = std::sqrt(std::max(a.f.cov(i, i), 0.0));
-      pv[p.name] = {{"value", a.f.values.at(p.name)},
-                    {"interval95", {to_phys(p, a.f.x[i] - 1.96 * s), to_phys(p, a.f.x[i] + 1.96 * s)}}};
+      const json lin = {to_phys(p, a.f.x[i] - 1.96 * s), to_phys(p, a.f.x[i] + 1.96 * s)};
+      pv[p.name] = {{"value", a.f.values.at(p.name)}, {"interval95", lin}, {"interval95_linearised", lin},
+                    {"interval_method", "linearised"}};
+    }
+    // The effect's parameter: the profile interval where it could be computed.
+    if (!a.e->numerical && !a.e->params.empty()) {
+      const json pr = profile_interval(*a.e, a.f);
+      const std::string& n = a.e->params.front().name;
+      if (pr.contains("interval95")) {
+        pv[n]["interval95"] = pr["interval95"];
+        pv[n]["interval_method"] = "profile";
+      }
+      if (!pr.is_null()) pv[n]["profile"] = pr;
     }
     ja.push_back({{"effect", a.e->name}, {"kind", a.e->numerical ? "numerical" : "physical"},
                   {"parameters", pv}, {"chi2_calibration", a.f.chi2_cal},

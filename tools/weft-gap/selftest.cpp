@@ -112,8 +112,9 @@ json selftest(const Campaign& c, GapModel& model, const SelftestOptions& opt) {
 
   std::vector<Trial> trials;
   json skipped = json::array();  // asked-for controls the campaign cannot make (said, not hidden)
-  for (const auto& n : effects)
-    for (int d = 0; d < draws; ++d) trials.push_back({"effect", {n}, n, d, false});
+  if (opt.effect_trials)
+    for (const auto& n : effects)
+      for (int d = 0; d < draws; ++d) trials.push_back({"effect", {n}, n, d, false});
   if (opt.controls.count("null"))
     for (int d = 0; d < draws; ++d) trials.push_back({"null", {}, "control: no effect", d, false});
   if (opt.controls.count("pair")) {

@@ -21,6 +21,7 @@ struct SelftestOptions {
   int draws = 0;                          // 0: [selftest] draws
   long long seed = -1;                    // < 0: [selftest] seed
   std::vector<std::string> effects;       // empty: [selftest] effects, else every physical effect
+  bool effect_trials = true;              // false: the controls only (no withheld-effect rows)
   std::set<std::string> controls = {"null", "pair", "out_of_catalogue"};
   // Per trial, a baseline-only fit to the noise-free truth says whether the gap is detectable at
   // all (its expected chi^2 above the gap test's threshold); costs one calibration per trial.
