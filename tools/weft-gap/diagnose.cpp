@@ -913,6 +913,7 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
     struct Pt {
       double x, chi2;
       std::map<std::string, double> base;
+      std::string error;  // weft's reason when the point's runs failed
     };
     std::vector<Pt> pts;
     // From the fit outwards, each point's baseline starting at its neighbour's answer, so that
@@ -924,7 +925,7 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
       fixed.params[p.name] = to_phys(p, x);
       std::map<std::string, double> vals;
       const double chi = en.profile_chi2(vars, lat, fixed, vals);
-      pts.push_back({x, chi, vals});
+      pts.push_back({x, chi, vals, std::isfinite(chi) ? std::string() : "runs failed" + en.because()});
       return std::isfinite(chi) ? vals : start;
     };
     std::map<std::string, double> from0;
@@ -987,7 +988,7 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
         jt["chi2_calibration"] = t.chi2;
         jt["delta_chi2"] = t.chi2 - cmin;
       } else {
-        jt["error"] = "runs failed" + en.because();
+        jt["error"] = t.error;
       }
       jp.push_back(jt);
     }
