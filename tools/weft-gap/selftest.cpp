@@ -440,6 +440,7 @@ json selftest(const Campaign& c, GapModel& model, const SelftestOptions& opt) {
   // ---- scores per withheld effect, and the controls
   json scores = json::array();
   for (const auto& n : effects) {
+    if (!opt.effect_trials) break;  // the controls alone: no score rows of zero draws
     int nd = 0, det = 0, top1 = 0, top3 = 0, top1d = 0, top3d = 0, wrong = 0, nogap = 0, unexpl = 0, tie = 0;
     int iv_n = 0, iv_in = 0, failed = 0, vis = 0, iv_nd = 0, iv_ind = 0, nogap_right = 0, nogap_missed = 0;
     std::vector<double> pb, pa, tb, ta, width;
