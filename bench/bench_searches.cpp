@@ -1,13 +1,15 @@
-// Counts penalty_surface's searches on the bench's bullet decks (bench/bench_decks.h, 1000
-// cycles) and prints each run's CPU time, for bench/README.md (section cont20):
-//   build/bench/bench_searches [LAYERS] [MARGIN]
-// LAYERS 3 or 12 runs that deck only (default both); MARGIN replaces the plugin's MARGIN. The
-// plugin prints its search counts (full / incremental searches, lists remade in force()) on
-// stderr at the end of each run (WEFT_CONTACT_STATS, set here). The counts of an older build:
+// Counts penalty_surface's searches on the bench's bullet decks (bench/bench_decks.h) and prints
+// each run's CPU time and contact share, for bench/README.md (sections search15 and cont20):
+//   build/bench/bench_searches [LAYERS] [MARGIN] [INCR] [CYCLES] [REPS]
+// LAYERS 3 or 12 runs that deck only (0 or absent: both); MARGIN > 0 replaces the plugin's
+// MARGIN; INCR 0 or 1 sets the incremental search, 2 runs INCR 0 and 1 alternately in this one
+// process (the same-build comparison of search15); CYCLES (default 1000); REPS repeats (default
+// 1). The plugin prints its search counts (full / incremental searches, lists remade in force())
+// on stderr at the end of each run (WEFT_CONTACT_STATS, set here). The counts of an older build:
 // build this program with that build's plugin source.
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
+#include <vector>
 
 #include "bench_decks.h"
 #include "io/keyword_reader.h"
@@ -17,30 +19,37 @@
 int main(int argc, char** argv) {
   const int only = argc > 1 ? std::atoi(argv[1]) : 0;
   const double margin = argc > 2 ? std::atof(argv[2]) : 0.0;
+  const int incr = argc > 3 ? std::atoi(argv[3]) : -1;
+  const int cycles = argc > 4 ? std::atoi(argv[4]) : 1000;
+  const int reps = argc > 5 ? std::atoi(argv[5]) : 1;
   const auto reg = weft::load_registry({WEFT_PLUGIN_BUILD_DIR});
   setenv("WEFT_CONTACT_STATS", "1", 1);
+  const std::vector<int> incrs = incr == 2 ? std::vector<int>{0, 1} : std::vector<int>{incr};
   int rc = 0;
   for (int layers : {3, 12}) {
     if (only && only != layers) continue;
-    weft::Model model = weft::read_deck_text(
-        weft::bench::bullet_deck(layers, 1000, true, nullptr, 0.0), "bullet.k", *reg);
-    if (margin > 0.0)
-      for (auto& c : model.contacts) c.fields.set("MARGIN", margin);
-    const std::clock_t t0 = std::clock();
-    weft::RunOptions o;
-    o.write_files = false;
-    o.progress = 0;
-    o.threads = 1;
-    {
-      weft::Solver s(model, reg, o);
-      const auto r = s.run();
-      if (r.status != weft::RunResult::Status::completed) {
-        std::fprintf(stderr, "%d layers: run did not complete: %s\n", layers, r.message.c_str());
-        rc = 1;
+    for (int rep = 0; rep < reps; ++rep)
+      for (int in : incrs) {
+        weft::Model model = weft::read_deck_text(
+            weft::bench::bullet_deck(layers, cycles, true, nullptr, 0.0), "bullet.k", *reg);
+        for (auto& c : model.contacts) {
+          if (margin > 0.0) c.fields.set("MARGIN", margin);
+          if (in >= 0) c.fields.set("INCR", in);
+        }
+        weft::RunOptions o;
+        o.write_files = false;
+        o.progress = 0;
+        o.threads = 1;
+        weft::Solver s(model, reg, o);
+        const auto r = s.run();
+        if (r.status != weft::RunResult::Status::completed) {
+          std::fprintf(stderr, "%d layers: run did not complete: %s\n", layers, r.message.c_str());
+          rc = 1;
+        }
+        std::printf("%d layers, INCR %s, %d cycles: CPU %.3f s, contact %.1f %% of the loop (wall), t %.6g\n",
+                    layers, in < 0 ? "(plugin's)" : (in ? "1" : "0"), cycles, r.timing.cpu,
+                    100.0 * r.timing.contact / r.timing.total, r.time);
       }
-    }
-    const double cpu = static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
-    std::printf("%d layers: %.2f s CPU (run and setup)\n", layers, cpu);
   }
   return rc;
 }

@@ -11,6 +11,7 @@
 #include "calibrate.h"
 #include "deck_builder.h"
 #include "impact.h"
+#include "temp_dir.h"
 #include "io/keyword_reader.h"
 #include "time/solver.h"
 #include "waves.h"
@@ -18,17 +19,6 @@
 namespace wf = weft::fabric;
 using weft::testing::DeckBuilder;
 using weft::testing::plugins;
-
-namespace {
-
-std::filesystem::path temp_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("weft_fabric_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
-
-}  // namespace
 
 // v = 1 + s against v_ref = 1 on [0, 1]: int |s| / int (1 + s) = 0.5 / 1.5.
 TEST(Cwpe, linear_against_constant_is_one_third) {
@@ -124,7 +114,7 @@ TEST_P(MembraneWave, measured_speed_is_the_closed_form) {
   for (int i = 0; i <= nx; i += 5) d.fmt("%d", 1 + (ny / 2) * (nx + 1) + i);
   d.fmt("*DATABASE_NODOUT\n%.10g,0", 0.2 * (length / nx) / std::sqrt(ea / rho));
   d.line("*END");
-  const auto dir = temp_dir(shear ? "shear" : "long");
+  const auto dir = weft::testing::fabric_temp_dir(shear ? "shear" : "long");
   std::ofstream((dir / "plate.k").string()) << d.text();
   weft::Model model = weft::read_deck_text(d.text(), "plate.k", *plugins());
   weft::RunOptions opt;

@@ -8,7 +8,6 @@
 // and on a strip stretched beyond e_c, sqrt(E / rho), the refusals, and the calibration's
 // rewriting of a layer include (card 5 added).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -18,6 +17,7 @@
 #include "calibrate.h"
 #include "deck_builder.h"
 #include "impact.h"
+#include "temp_dir.h"
 #include "io/keyword_reader.h"
 #include "material_point.h"
 #include "time/solver.h"
@@ -49,13 +49,6 @@ double sigma_cf(double e, double E, double ec, double r) {
 double work_cf(double e, double E, double ec, double r) {
   if (e <= ec) return 0.5 * r * E * e * e;
   return 0.5 * r * E * ec * ec + r * E * ec * (e - ec) + 0.5 * E * (e - ec) * (e - ec);
-}
-
-std::filesystem::path temp_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("weft_decrimp_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
 }
 
 }  // namespace
@@ -217,7 +210,7 @@ TEST_P(DecrimpWave, measured_speed_is_sqrt_of_the_tangent_over_rho) {
   for (int i = 0; i <= nx; i += 5) d.fmt("%d", 1 + (ny / 2) * (nx + 1) + i);
   d.fmt("*DATABASE_NODOUT\n%.10g,0", 0.2 * (length / nx) / c_high);
   d.line("*END");
-  const auto dir = temp_dir(pre ? "pre" : "small");
+  const auto dir = weft::testing::fabric_temp_dir(pre ? "pre" : "small");
   weft::Model model = weft::read_deck_text(d.text(), "strip.k", *plugins());
   weft::RunOptions opt;
   opt.out_dir = dir.string();

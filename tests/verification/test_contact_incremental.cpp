@@ -142,30 +142,3 @@ TEST(ContactIncremental, woven_layer_with_erosion_is_bitwise_the_same_as_a_full_
 #endif
 
 }  // namespace
-
-namespace {
-#ifdef WEFT_INCR_WOVEN
-// Manual timing (not in the suite): WEFT_INCR_LAYERS layers, WEFT_INCR_CYCLES cycles, INCR 0
-// and 1 alternately (WEFT_INCR_REPS times, default 2), CPU time of the loop and the searches made.
-TEST(ContactIncremental, DISABLED_timing) {
-  const int layers = std::getenv("WEFT_INCR_LAYERS") ? std::atoi(std::getenv("WEFT_INCR_LAYERS")) : 12;
-  const int cycles = std::getenv("WEFT_INCR_CYCLES") ? std::atoi(std::getenv("WEFT_INCR_CYCLES")) : 1000;
-  const int reps = std::getenv("WEFT_INCR_REPS") ? std::atoi(std::getenv("WEFT_INCR_REPS")) : 2;
-  for (int rep = 0; rep < reps; ++rep)
-    for (int incr = 0; incr < 2; ++incr) {
-      weft::Model model = weft::read_deck_text(weft::bench::bullet_deck(layers, cycles, true, nullptr, 0.0),
-                                               "bullet.k", *registry());
-      for (auto& c : model.contacts) c.fields.set("INCR", incr);
-      setenv("WEFT_CONTACT_STATS", "1", 1);
-      weft::RunOptions o;
-      o.write_files = false;
-      o.progress = 0;
-      o.threads = 1;
-      weft::Solver s(model, registry(), o);
-      const auto r = s.run();
-      std::fprintf(stderr, "INCR %d: cpu %.3f s, contact %.1f %% of the loop (wall), t %.6g\n", incr,
-                   r.timing.cpu, 100.0 * r.timing.contact / r.timing.total, r.time);
-    }
-}
-#endif
-}  // namespace

@@ -542,9 +542,9 @@ class PenaltySurface final : public weft::Contact {
     return m;
   }
 
-  // Smallest edge of the live master segments at the positions x (infinity where none).
-  double smallest_master_edge(const double* x) const {
-    double min_edge = std::numeric_limits<double>::infinity();
+  // Calls f(length) for every non-zero edge of the live master segments at the positions x.
+  template <class F>
+  void for_each_master_edge(const double* x, F&& f) const {
     for (const Pass& p : passes_) {
       const weft::ContactSurface& m = surf_[p.master];
       for (int32_t g = 0; g < m.n_segments; ++g) {
@@ -553,10 +553,16 @@ class PenaltySurface final : public weft::Contact {
         const int ne = sg[2] == sg[3] ? 3 : 4;
         for (int k = 0; k < ne; ++k) {
           const double l = norm(load(x, sg[(k + 1) % ne]) - load(x, sg[k]));
-          if (l > 0.0) min_edge = std::min(min_edge, l);
+          if (l > 0.0) f(l);
         }
       }
     }
+  }
+
+  // Smallest edge of the live master segments at the positions x (infinity where none).
+  double smallest_master_edge(const double* x) const {
+    double min_edge = std::numeric_limits<double>::infinity();
+    for_each_master_edge(x, [&](double l) { min_edge = std::min(min_edge, l); });
     return min_edge;
   }
 
@@ -570,18 +576,7 @@ class PenaltySurface final : public weft::Contact {
   static constexpr double kMarginPercentile = 0.01;
   double reference_edge(const double* x) const {
     std::vector<double> edges;
-    for (const Pass& p : passes_) {
-      const weft::ContactSurface& m = surf_[p.master];
-      for (int32_t g = 0; g < m.n_segments; ++g) {
-        if (m.alive && !m.alive[g]) continue;
-        const int32_t* sg = m.segments + 4 * g;
-        const int ne = sg[2] == sg[3] ? 3 : 4;
-        for (int k = 0; k < ne; ++k) {
-          const double l = norm(load(x, sg[(k + 1) % ne]) - load(x, sg[k]));
-          if (l > 0.0) edges.push_back(l);
-        }
-      }
-    }
+    for_each_master_edge(x, [&](double l) { edges.push_back(l); });
     if (edges.empty()) return 0.0;
     const auto at = edges.begin() +
                     static_cast<std::ptrdiff_t>(kMarginPercentile * static_cast<double>(edges.size() - 1));
