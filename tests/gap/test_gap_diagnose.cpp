@@ -10,6 +10,7 @@
 #include "campaign.h"
 #include "diagnose.h"
 #include "model.h"
+#include "synthetic.h"
 
 using namespace weft::gap;
 
@@ -21,23 +22,9 @@ Campaign stand_in() {
 
 // Replaces the measurements by the stand-in's predictions with `truth` set, plus noise.
 void synthesize(Campaign& c, std::map<std::string, double> truth, unsigned seed) {
-  const std::map<std::string, double> rel = {
-      {"final_length", 0.005}, {"foot_diameter", 0.01}, {"width_0p2L0", 0.01}};
   if (!truth.count("SIGY")) truth["SIGY"] = 3e8;
-  AnalyticTaylor m(c);
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> nd(0, 1);
-  c.measurements.clear();
-  for (size_t i = 0; i < c.cases.size(); ++i) {
-    if (c.cases[i].split == Split::probe) continue;
-    Setting s{static_cast<int>(i), c.cases[i].parameters, {}};
-    for (const auto& [k, v] : truth) s.params[k] = v;
-    const Prediction p = m.predict(s);
-    for (size_t o = 0; o < c.observables.size(); ++o) {
-      const double u = rel.at(c.observables[o].name) * p.obs[o].value;
-      c.measurements.push_back({c.cases[i].name, c.observables[o].name, p.obs[o].value + u * nd(rng), u, "synthetic"});
-    }
-  }
+  synth::synthesize(c, truth, seed,
+                      {.rel = [](const Case&, size_t, const std::string& n) { return synth::stand_in_rel(n); }});
 }
 
 DiagnosisResult run(Campaign& c) {

@@ -18,6 +18,7 @@
 #include "campaign.h"
 #include "diagnose.h"
 #include "model.h"
+#include "synthetic.h"
 
 using namespace weft::gap;
 
@@ -66,25 +67,13 @@ Campaign taylor_like(bool small_bar) {
 // them), noise at 1 % on lengths and 3 % on diameters; foot and profile only where the Taylor
 // data have them (the two fastest calibration shots of each bar).
 void synthesize(Campaign& c, std::map<std::string, double> truth, unsigned seed) {
-  AnalyticTaylor m(c);
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> nd(0, 1);
-  c.measurements.clear();
-  for (size_t i = 0; i < c.cases.size(); ++i) {
-    const auto& k = c.cases[i];
-    Setting s{static_cast<int>(i), c.base_params, {}};
-    for (const auto& [n, v] : k.parameters) s.params[n] = v;
-    for (const auto& [n, v] : truth) s.params[n] = v;
-    s.params["MESH"] = 0.5;
-    const Prediction p = m.predict(s);
+  synth::Synthetic how{.with_base_params = true, .mesh = 0.5};
+  how.rel = [](const Case& k, size_t, const std::string& n) {
+    const bool length = n == "final_length";
     const bool profile = k.parameters.at("V0") >= 210 && k.split == Split::calibration;
-    for (size_t o = 0; o < c.observables.size(); ++o) {
-      const bool length = c.observables[o].name == "final_length";
-      if (!length && !profile) continue;
-      const double u = (length ? 0.01 : 0.03) * p.obs[o].value;
-      c.measurements.push_back({k.name, c.observables[o].name, p.obs[o].value + u * nd(rng), u, "synthetic"});
-    }
-  }
+    return length ? 0.01 : profile ? 0.03 : 0.0;
+  };
+  synth::synthesize(c, truth, seed, how);
 }
 
 struct Interval {

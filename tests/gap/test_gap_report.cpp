@@ -16,6 +16,7 @@
 #include "campaign.h"
 #include "diagnose.h"
 #include "model.h"
+#include "synthetic.h"
 #include "report.h"
 
 using namespace weft::gap;
@@ -87,20 +88,8 @@ Campaign stand_in() {
 // The stand-in's own predictions with `truth` set, plus noise at 0.5 % (length) / 1 %.
 void synthesize(Campaign& c, std::map<std::string, double> truth, unsigned seed) {
   if (!truth.count("SIGY")) truth["SIGY"] = 3e8;
-  AnalyticTaylor m(c);
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> nd(0, 1);
-  c.measurements.clear();
-  for (size_t i = 0; i < c.cases.size(); ++i) {
-    if (c.cases[i].split == Split::probe) continue;
-    Setting s{static_cast<int>(i), c.cases[i].parameters, {}};
-    for (const auto& [k, v] : truth) s.params[k] = v;
-    const Prediction p = m.predict(s);
-    for (size_t o = 0; o < c.observables.size(); ++o) {
-      const double u = (o == 0 ? 0.005 : 0.01) * p.obs[o].value;
-      c.measurements.push_back({c.cases[i].name, c.observables[o].name, p.obs[o].value + u * nd(rng), u, "synthetic"});
-    }
-  }
+  synth::synthesize(c, truth, seed,
+                      {.rel = [](const Case&, size_t, const std::string& n) { return synth::stand_in_rel(n); }});
 }
 
 std::vector<Tag> parsed(const std::string& h) {

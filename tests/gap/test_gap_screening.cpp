@@ -10,6 +10,7 @@
 #include "campaign.h"
 #include "diagnose.h"
 #include "model.h"
+#include "synthetic.h"
 
 using namespace weft::gap;
 
@@ -42,23 +43,12 @@ Campaign taylor_like() {
 }
 
 void synthesize(Campaign& c, std::map<std::string, double> truth, unsigned seed, bool with_extra = false) {
-  AnalyticTaylor m(c);
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> nd(0, 1);
-  c.measurements.clear();
-  for (size_t i = 0; i < c.cases.size(); ++i) {
-    if (c.cases[i].split == Split::probe && !with_extra) continue;
-    Setting s{static_cast<int>(i), c.cases[i].parameters, {}};
-    for (const auto& [k, v] : c.base_params) s.params.emplace(k, v);
-    for (const auto& [k, v] : truth) s.params[k] = v;
-    s.params["MESH"] = 0.5;  // the truth on the finer "mesh", as the self-test makes it
-    const Prediction p = m.predict(s);
-    for (size_t o = 0; o < c.observables.size(); ++o) {
-      if (o > 0 && c.cases[i].name != "wg210") continue;
-      const double u = 0.01 * p.obs[o].value * (o == 1 ? 3 : 1);
-      c.measurements.push_back({c.cases[i].name, c.observables[o].name, p.obs[o].value + u * nd(rng), u, "synthetic"});
-    }
-  }
+  synth::Synthetic how{.with_probe = with_extra, .with_base_params = true, .mesh = 0.5};
+  how.rel = [](const Case& k, size_t o, const std::string&) {
+    if (o > 0 && k.name != "wg210") return 0.0;
+    return 0.01 * (o == 1 ? 3 : 1);
+  };
+  synth::synthesize(c, truth, seed, how);
 }
 
 }  // namespace
@@ -110,22 +100,9 @@ namespace {
 // on the length and 1 % on the diameters, as test_gap_diagnose makes it.
 Campaign stand_in_with(const std::map<std::string, double>& truth, unsigned seed, double noise = 1) {
   Campaign c = load_campaign(std::string(WEFT_SOURCE_DIR) + "/examples/gap_analytic/campaign.toml");
-  const std::map<std::string, double> rel = {{"final_length", 0.005}, {"foot_diameter", 0.01}, {"width_0p2L0", 0.01}};
-  AnalyticTaylor m(c);
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> nd(0, 1);
-  c.measurements.clear();
-  for (size_t i = 0; i < c.cases.size(); ++i) {
-    if (c.cases[i].split == Split::probe) continue;
-    Setting s{static_cast<int>(i), c.cases[i].parameters, {}};
-    for (const auto& [k, v] : c.base_params) s.params.emplace(k, v);
-    for (const auto& [k, v] : truth) s.params[k] = v;
-    const Prediction p = m.predict(s);
-    for (size_t o = 0; o < c.observables.size(); ++o) {
-      const double u = noise * rel.at(c.observables[o].name) * p.obs[o].value;
-      c.measurements.push_back({c.cases[i].name, c.observables[o].name, p.obs[o].value + u * nd(rng), u, "synthetic"});
-    }
-  }
+  synth::Synthetic how{.with_base_params = true};
+  how.rel = [noise](const Case&, size_t, const std::string& n) { return noise * synth::stand_in_rel(n); };
+  synth::synthesize(c, truth, seed, how);
   return c;
 }
 }  // namespace
