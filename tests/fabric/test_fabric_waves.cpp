@@ -11,7 +11,7 @@
 #include "calibrate.h"
 #include "deck_builder.h"
 #include "impact.h"
-#include "temp_dir.h"
+#include "run_deck.h"
 #include "io/keyword_reader.h"
 #include "time/solver.h"
 #include "waves.h"
@@ -114,15 +114,13 @@ TEST_P(MembraneWave, measured_speed_is_the_closed_form) {
   for (int i = 0; i <= nx; i += 5) d.fmt("%d", 1 + (ny / 2) * (nx + 1) + i);
   d.fmt("*DATABASE_NODOUT\n%.10g,0", 0.2 * (length / nx) / std::sqrt(ea / rho));
   d.line("*END");
-  const auto dir = weft::testing::fabric_temp_dir(shear ? "shear" : "long");
+  const auto dir = weft::testing::test_dir(shear ? "fabric_shear" : "fabric_long");
   std::ofstream((dir / "plate.k").string()) << d.text();
-  weft::Model model = weft::read_deck_text(d.text(), "plate.k", *plugins());
   weft::RunOptions opt;
   opt.out_dir = dir.string();
-  opt.progress = 0;
-  weft::Solver solver(model, plugins(), opt);
-  const auto r = solver.run();
-  ASSERT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+  const auto run = weft::testing::run_deck(d.text(), "plate", opt);
+  ASSERT_EQ(run.result.status, weft::RunResult::Status::completed);
+  const weft::Model& model = *run.model;
 
   auto hist_map = wf::read_nodout_csv((dir / "nodout.csv").string());
   std::vector<wf::Candidate> cand;

@@ -17,7 +17,7 @@
 #include "calibrate.h"
 #include "deck_builder.h"
 #include "impact.h"
-#include "temp_dir.h"
+#include "run_deck.h"
 #include "io/keyword_reader.h"
 #include "material_point.h"
 #include "time/solver.h"
@@ -210,14 +210,10 @@ TEST_P(DecrimpWave, measured_speed_is_sqrt_of_the_tangent_over_rho) {
   for (int i = 0; i <= nx; i += 5) d.fmt("%d", 1 + (ny / 2) * (nx + 1) + i);
   d.fmt("*DATABASE_NODOUT\n%.10g,0", 0.2 * (length / nx) / c_high);
   d.line("*END");
-  const auto dir = weft::testing::fabric_temp_dir(pre ? "pre" : "small");
-  weft::Model model = weft::read_deck_text(d.text(), "strip.k", *plugins());
-  weft::RunOptions opt;
-  opt.out_dir = dir.string();
-  opt.progress = 0;
-  weft::Solver solver(model, plugins(), opt);
-  const auto r = solver.run();
-  ASSERT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+  const auto run = weft::testing::run_deck(d.text(), pre ? "fabric_pre" : "fabric_small");
+  ASSERT_EQ(run.result.status, weft::RunResult::Status::completed);
+  const auto& dir = run.dir;
+  const weft::Model& model = *run.model;
 
   auto hist = wf::read_nodout_csv((dir / "nodout.csv").string());
   if (pre) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../verification/deck_builder.h"
+#include "../verification/run_deck.h"
 #include "io/keyword_reader.h"
 
 namespace {
@@ -55,15 +56,9 @@ struct Logged {
 };
 
 Logged run(const std::string& deck, const std::string& tag) {
-  const auto dir = std::filesystem::temp_directory_path() / ("weft_test_erosion_cause_" + tag);
-  std::filesystem::remove_all(dir);
-  weft::Model model = weft::read_deck_text(deck, tag + ".k", *plugins());
-  weft::RunOptions o;
-  o.out_dir = dir.string();
-  o.progress = 0;
-  weft::Solver s(model, plugins(), o);
-  const auto r = s.run();
-  EXPECT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+  const auto run = weft::testing::run_deck(deck, "erosion_cause_" + tag);
+  const auto& dir = run.dir;
+  const weft::Solver& s = *run.solver;
   Logged out;
   out.cause = s.erosion_cause(1);
   out.dt = s.dt();

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "../verification/deck_builder.h"
+#include "../verification/run_deck.h"
 #include "io/keyword_reader.h"
 
 namespace {
@@ -72,15 +73,10 @@ std::vector<double> read_doubles(hid_t file, const std::string& path) {
 }  // namespace
 
 TEST(StateFields, johnson_cook_temperature_in_d3plot_is_adiabatic_heating_by_plastic_work) {
-  const auto dir = std::filesystem::temp_directory_path() / "weft_test_state_fields";
-  std::filesystem::remove_all(dir);
-  weft::Model model = weft::read_deck_text(deck(), "jc_temp.k", *plugins());
-  weft::RunOptions o;
-  o.out_dir = dir.string();
-  o.progress = 0;
-  weft::Solver solver(model, plugins(), o);
-  const auto r = solver.run();
-  ASSERT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+  const auto run = weft::testing::run_deck(deck(), "state_fields");
+  ASSERT_EQ(run.result.status, weft::RunResult::Status::completed);
+  const auto& dir = run.dir;
+  const weft::Solver& solver = *run.solver;
   const int64_t n2 = solver.node_index(2);  // on the moving face x = L
   ASSERT_GE(n2, 0);
 

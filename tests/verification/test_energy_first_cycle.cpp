@@ -32,13 +32,13 @@
 #include <vector>
 
 #include "deck_builder.h"
+#include "run_deck.h"
 #include "io/keyword_reader.h"
 
 namespace {
 
 using weft::testing::DeckBuilder;
 using weft::testing::plugins;
-using weft::testing::quiet_run;
 
 std::vector<std::vector<double>> rows_of(const std::filesystem::path& csv,
                                          std::vector<std::string>& cols) {
@@ -80,15 +80,9 @@ TEST(EnergyFirstCycle, bulk_viscosity_of_an_initial_velocity_field_is_booked_ove
   d.node_set(2, {5, 6, 7, 8});
   d.fmt("*INITIAL_VELOCITY\n2\n0,0,%g", v0);
   d.line("*END");
-  const auto dir = std::filesystem::temp_directory_path() / "weft_test_energy_first_cycle";
-  std::filesystem::remove_all(dir);
-  weft::Model model = weft::read_deck_text(d.text(), "brick.k", *plugins());
-  weft::RunOptions o = quiet_run();
-  o.out_dir = dir.string();
-  o.write_files = true;
-  weft::Solver s(model, plugins(), o);
-  const auto r = s.run();
-  ASSERT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+  const auto run = weft::testing::run_deck(d.text(), "energy_first_cycle");
+  ASSERT_EQ(run.result.status, weft::RunResult::Status::completed);
+  const auto& dir = run.dir;
   std::vector<std::string> cols;
   const auto g = rows_of(dir / "glstat.csv", cols);
   std::filesystem::remove_all(dir);
@@ -113,18 +107,12 @@ TEST(EnergyFirstCycle, plate_impact_deck_with_the_ball_moved_along_x_runs_to_its
   const size_t at = deck.find(z);
   ASSERT_NE(at, std::string::npos) << "the corpus deck changed: update this test";
   deck.replace(at, z.size(), "\n         2         1         0         8\n");
-  const auto dir = std::filesystem::temp_directory_path() / "weft_test_plate_impact_x";
-  std::filesystem::remove_all(dir);
-  weft::Model model = weft::read_deck_text(deck, "plate_impact_x.k", *plugins());
-  weft::RunOptions o = quiet_run();
-  o.out_dir = dir.string();
-  o.write_files = true;
-  weft::Solver s(model, plugins(), o);
-  const auto r = s.run();
+  const auto run = weft::testing::run_deck(deck, "plate_impact_x");
+  const auto& r = run.result;
   std::vector<std::string> cols;
-  const auto m = rows_of(dir / "matsum.csv", cols);
-  std::filesystem::remove_all(dir);
-  ASSERT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+  const auto m = rows_of(run.dir / "matsum.csv", cols);
+  std::filesystem::remove_all(run.dir);
+  ASSERT_EQ(r.status, weft::RunResult::Status::completed);
   EXPECT_LT(std::fabs(r.energy_error), 1e-4) << "largest " << r.energy_error_max;
   // The ball (part 2) flies free in y and z without contact: its internal energy stays at
   // round-off (it grew to 1.6e-3 J by 8e-4 s before).
@@ -168,15 +156,9 @@ TEST(EnergyFirstCycle, contact_force_of_an_initial_penetration_is_booked_over_th
     if (vz != 0.0) d.fmt("*INITIAL_VELOCITY_GENERATION\n1,2,0,0,0,%g\n0,0,0,0,0,0", vz);
     d.line("*CONTACT_AUTOMATIC_SURFACE_TO_SURFACE").line("1,2,3,3").line("0.0,0.0").line("1.0,1.0");
     d.line("*END");
-    const auto dir = std::filesystem::temp_directory_path() / "weft_test_energy_first_cycle_contact";
-    std::filesystem::remove_all(dir);
-    weft::Model model = weft::read_deck_text(d.text(), "blocks.k", *plugins());
-    weft::RunOptions o = quiet_run();
-    o.out_dir = dir.string();
-    o.write_files = true;
-    weft::Solver s(model, plugins(), o);
-    const auto r = s.run();
-    ASSERT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+    const auto run = weft::testing::run_deck(d.text(), "energy_first_cycle_contact");
+    ASSERT_EQ(run.result.status, weft::RunResult::Status::completed);
+    const auto& dir = run.dir;
     std::vector<std::string> cols, scols;
     const auto g = rows_of(dir / "glstat.csv", cols);
     const auto sl = rows_of(dir / "sleout.csv", scols);

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "deck_builder.h"
+#include "run_deck.h"
 #include "io/keyword_reader.h"
 
 namespace {
@@ -72,15 +73,9 @@ struct Rows {
 };
 
 Rows glstat_of(const std::string& deck, const std::string& tag, weft::RunResult& r) {
-  const auto dir = std::filesystem::temp_directory_path() / ("weft_test_energy_start_" + tag);
-  std::filesystem::remove_all(dir);
-  weft::Model model = weft::read_deck_text(deck, tag + ".k", *plugins());
-  weft::RunOptions o;
-  o.out_dir = dir.string();
-  o.progress = 0;
-  weft::Solver s(model, plugins(), o);
-  r = s.run();
-  EXPECT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+  const auto run = weft::testing::run_deck(deck, "energy_start_" + tag);
+  const auto& dir = run.dir;
+  r = run.result;
   Rows g;
   std::ifstream in(dir / "glstat.csv");
   std::string line;

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "deck_builder.h"
+#include "run_deck.h"
 #include "io/keyword_reader.h"
 #include "model/input_error.h"
 #include "time/solver.h"
@@ -45,15 +46,8 @@ DeckBuilder falling_block(bool rigid = false) {
 
 // Ids in the wall column of rwforc.csv, and the largest normal force of each.
 std::map<int, double> run_walls(const DeckBuilder& d, const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("weft_test_rwid_" + name);
-  std::filesystem::remove_all(dir);
-  weft::Model model = weft::read_deck_text(d.text() + "*END\n", name + ".k", *plugins());
-  weft::RunOptions o;
-  o.out_dir = dir.string();
-  o.progress = 0;
-  weft::Solver s(model, plugins(), o);
-  const auto r = s.run();
-  EXPECT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+  const auto run = weft::testing::run_deck(d.text() + "*END\n", "rwid_" + name);
+  const auto& dir = run.dir;
   std::map<int, double> peak;
   std::ifstream in(dir / "rwforc.csv");
   std::string line;

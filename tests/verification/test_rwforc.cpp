@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "deck_builder.h"
+#include "run_deck.h"
 #include "io/keyword_reader.h"
 #include "model/input_error.h"
 
@@ -82,15 +83,8 @@ struct Integral {
 };
 
 Integral run_and_integrate(const std::string& deck, const std::string& name, int wall) {
-  const auto dir = std::filesystem::temp_directory_path() / ("weft_test_rwforc_" + name);
-  std::filesystem::remove_all(dir);
-  weft::Model model = weft::read_deck_text(deck, name + ".k", *plugins());
-  weft::RunOptions o;
-  o.out_dir = dir.string();
-  o.progress = 0;
-  weft::Solver s(model, plugins(), o);
-  const auto r = s.run();
-  EXPECT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+  const auto run = weft::testing::run_deck(deck, "rwforc_" + name);
+  const auto& dir = run.dir;
   Integral in;
   const Csv rw = read_csv(dir / "rwforc.csv");
   const Csv ms = read_csv(dir / "matsum.csv");

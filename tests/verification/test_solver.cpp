@@ -12,6 +12,7 @@
 #include <set>
 
 #include "deck_builder.h"
+#include "run_deck.h"
 #include "io/keyword_reader.h"
 #include "plugin/loader.h"
 #include "time/solver.h"
@@ -263,18 +264,17 @@ std::string pulled_plastic_brick() {
 }  // namespace
 
 TEST(Solver, erosion_log_lists_every_eroded_element_and_follows_the_cut_back) {
-  const auto dir = std::filesystem::temp_directory_path() / "weft_test_erosion_log";
-  std::filesystem::remove_all(dir);
+  const auto dir = weft::testing::test_dir("erosion_log");
   weft::Model model = weft::read_deck_text(pulled_plastic_brick(), "fail.k", *plugins());
   weft::RunOptions o;
   o.out_dir = dir.string();
-  o.progress = 0;
   std::vector<LogRow> full;
   int dead = 0;
   {
-    weft::Solver solver(model, plugins(), o);
-    const auto r = solver.run();
-    ASSERT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+    auto run = weft::testing::run_model(model, "erosion_log", o);
+    ASSERT_EQ(run.result.status, weft::RunResult::Status::completed);
+    const auto& r = run.result;
+    weft::Solver& solver = *run.solver;
     full = read_log(dir / "erosion.csv");
     std::set<int64_t> logged;
     for (size_t i = 0; i < full.size(); ++i) {
@@ -308,9 +308,10 @@ TEST(Solver, erosion_log_lists_every_eroded_element_and_follows_the_cut_back) {
   o.on_cycle = [fail_cycle](const weft::Solver& s) {
     if (s.cycle() == fail_cycle) throw std::runtime_error("made to fail");
   };
-  weft::Solver solver(model, plugins(), o);
-  const auto r = solver.run();
-  ASSERT_EQ(r.status, weft::RunResult::Status::failed) << r.message;
+  auto run = weft::testing::run_model(model, "erosion_log", o, weft::testing::Expect::failed);
+  ASSERT_EQ(run.result.status, weft::RunResult::Status::failed);
+  const auto& r = run.result;
+  weft::Solver& solver = *run.solver;
   std::smatch m;
   const std::string msg = r.message;
   ASSERT_TRUE(std::regex_search(msg, m, std::regex("last good state written: cycle ([0-9]+)"))) << msg;
@@ -547,14 +548,11 @@ TEST(Solver, erode_deletes_solids_whose_step_collapses) {
   extra.line("*CONTROL_TIMESTEP").line("0.0,0.9,0,0,0.0,0,1");
   weft::Model model = weft::read_deck_text(brick_deck(extra.text(), 2e-6), "erode.k", *plugins());
   model.termination.dtmin = 0.5;
-  const auto dir = std::filesystem::temp_directory_path() / "weft_test_erode_log";
-  std::filesystem::remove_all(dir);
-  weft::RunOptions o;
-  o.out_dir = dir.string();
-  o.progress = 0;
-  weft::Solver solver(model, plugins(), o);
-  const auto r = solver.run();
-  ASSERT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+  auto run = weft::testing::run_model(std::move(model), "erode_log");
+  ASSERT_EQ(run.result.status, weft::RunResult::Status::completed);
+  const auto& r = run.result;
+  const auto& dir = run.dir;
+  weft::Solver& solver = *run.solver;
   int dead = 0;
   for (int e = 1; e <= 160; ++e) {
     bool alive;
@@ -607,19 +605,13 @@ TEST(Solver, global_damping_decays_a_free_body_exponentially) {
 // *DATABASE_HISTORY_NODE_SET writes its members to nodout.csv, with the *DATABASE_HISTORY_NODE
 // nodes, each node once (it was read and checked, but its nodes were never written).
 TEST(Solver, history_node_set_members_are_written_to_nodout) {
-  const auto dir = std::filesystem::temp_directory_path() / "weft_test_history_node_set";
-  std::filesystem::remove_all(dir);
   const std::string extra =
       "*INITIAL_VELOCITY_GENERATION\n1,2,0,-50,0,0\n0,0,0,0,0,0\n"
       "*DATABASE_NODOUT\n1.0e-6\n*DATABASE_HISTORY_NODE\n1\n"
       "*SET_NODE_LIST\n7\n3,5,1\n*DATABASE_HISTORY_NODE_SET\n7";
-  weft::Model model = weft::read_deck_text(brick_deck(extra, 2e-6), "hist.k", *plugins());
-  weft::RunOptions o;
-  o.out_dir = dir.string();
-  o.progress = 0;
-  weft::Solver solver(model, plugins(), o);
-  const auto r = solver.run();
-  ASSERT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
+  const auto run = weft::testing::run_deck(brick_deck(extra, 2e-6), "history_node_set");
+  ASSERT_EQ(run.result.status, weft::RunResult::Status::completed);
+  const auto& dir = run.dir;
   std::ifstream in(dir / "nodout.csv");
   ASSERT_TRUE(in) << "no nodout.csv";
   std::string line;
