@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 
 #include <filesystem>
 #include <fstream>
@@ -219,7 +220,9 @@ int main(int argc, char** argv) {
     opt.energy_error_limit = energy_error_limit;
     opt.step_check = !no_step_check;
     opt.step_check_interval = step_check_interval;
-    weft::Solver solver(model, reg, opt);
+    // Owned through a pointer so that the run can be ended before _Exit below.
+    auto solver_owner = std::make_unique<weft::Solver>(model, reg, opt);
+    weft::Solver& solver = *solver_owner;
     print_summary(solver.summary(), model);
     if (*check && critical) {
       const weft::CriticalStep c = solver.critical_step();
@@ -366,7 +369,13 @@ int main(int argc, char** argv) {
     // Leave without running the libraries' exit handlers: after a write failed (a full disk)
     // HDF5 still holds the file it could not close, and its own exit handler crashes on it,
     // which would lose the buffered report above and turn exit 2 into a segmentation fault.
-    // Every result file is closed or flushed by now.
+    // Every result file is closed or flushed by now. WEFT_CONTACT_STATS (a diagnostic): the
+    // contact plugins print their statistics when they are destroyed, so after a run that
+    // ended well the solver (and with it the plugins) is destroyed first.
+    if (rc_out == 0 && std::getenv("WEFT_CONTACT_STATS")) {
+      std::fflush(stdout);  // the report above first
+      solver_owner.reset();
+    }
     std::fflush(stdout);
     std::fflush(stderr);
     std::_Exit(rc_out);

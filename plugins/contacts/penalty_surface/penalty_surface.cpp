@@ -187,6 +187,9 @@ class PenaltySurface final : public weft::Contact {
                   "boxes and candidate lists of what moved a quarter margin since they were "
                   "made), 0 = every search remakes all of them; time, not results",
         "flag", 0.0, 1.0, 0.0);
+    add("WARM", "weft only, not a deck field: 1 = force() projects each slave node's segment of "
+                  "the last cycle first, so the bounds pass over more of its other candidates; "
+                  "0 = in list order; time, not results", "flag", 0.0, 1.0, 1.0);
     add("FRCFRQ", "cycles between friction updates (refused by the reader unless 1: weft updates every cycle)", "count", 0.0,
           inf, 1.0);
     // *CONTROL_CONTACT.
@@ -281,6 +284,7 @@ class PenaltySurface final : public weft::Contact {
     bsort_ = bsort;
     margin_fraction_ = get("MARGIN");
     incremental_ = get("INCR") != 0.0;
+    warm_order_ = get("WARM") != 0.0;
     slsfac_ = get("SLSFAC");
     area_weighted_ = get("PENOPT") >= 4.0;
     if (soft_ == 2) {
@@ -301,11 +305,13 @@ class PenaltySurface final : public weft::Contact {
     if (std::getenv("WEFT_CONTACT_STATS"))
       std::fprintf(stderr,
                    "penalty_surface: %lld full and %lld incremental searches, %lld boxes and %lld "
-                   "lists remade incrementally, %lld list patches, %lld lists remade in force()\n",
+                   "lists remade incrementally, %lld list patches, %lld lists remade in force(), "
+                   "%lld projections in force()\n",
                    static_cast<long long>(stats_.full), static_cast<long long>(stats_.incremental),
                    static_cast<long long>(stats_.reboxed), static_cast<long long>(stats_.relisted),
                    static_cast<long long>(stats_.patched),
-                   static_cast<long long>(stats_.force_relisted.load()));
+                   static_cast<long long>(stats_.force_relisted.load()),
+                   static_cast<long long>(stats_.projected));
   }
 
   std::string describe() const override {
@@ -438,6 +444,7 @@ class PenaltySurface final : public weft::Contact {
     }
     candidates_.assign(slaves_.size() * static_cast<size_t>(max_candidates_), -1);
     candidate_count_.assign(slaves_.size(), 0);
+    last_best_.assign(slaves_.size(), -1);
     excluded_.assign(slaves_.size(), std::numeric_limits<double>::infinity());
     d_ref_.assign(slaves_.size(), 0.0);
     x_list_.assign(3 * slaves_.size(), 0.0);
@@ -970,7 +977,8 @@ class PenaltySurface final : public weft::Contact {
       // node order by one thread, so the results are bitwise the same on any number of
       // threads (and the same as the serial loop).
       double stable_pass = std::numeric_limits<double>::infinity();
-#pragma omp parallel reduction(min : stable_pass) if (p.count >= kParallelNodes)
+      int64_t projected = 0;  // WEFT_CONTACT_STATS
+#pragma omp parallel reduction(min : stable_pass) reduction(+ : projected) if (p.count >= kParallelNodes)
       {
       std::vector<NearBox>& near = near_[omp_get_thread_num()];
 #pragma omp for schedule(dynamic, 32)
@@ -1044,7 +1052,21 @@ class PenaltySurface final : public weft::Contact {
         // energy). The largest penetration is continuous in the positions, so the penalty has
         // a potential again. For equal thicknesses (solid faces: 0) it is the nearest segment.
         if (node_alive && reachable) {
-          for (int32_t c = 0; c < candidate_count_[k]; ++c) {
+          // Last cycle's segment first (warm start of the order, not of the projection): it is
+          // this cycle's too for most nodes, and found first it lets the bounds below pass over
+          // more of the rest. The order changes no choice (a strict order of the candidates,
+          // see below) and no projection (each from the positions only): bitwise the same.
+          const int32_t n_cand = candidate_count_[k];
+          int32_t first = -1;
+          if (warm_order_ && last_best_[k] >= 0)
+            for (int32_t c = 0; c < n_cand; ++c)
+              if (cand[c] == last_best_[k]) {
+                first = c;
+                break;
+              }
+          for (int32_t step = -1; step < n_cand; ++step) {
+            const int32_t c = step < 0 ? first : step;
+            if (c < 0 || (step >= 0 && c == first)) continue;
             const int32_t g = cand[c];
             if (m.alive && !m.alive[g]) continue;
             const int32_t* sg = m.segments + 4 * g;
@@ -1069,6 +1091,7 @@ class PenaltySurface final : public weft::Contact {
               if (outranked(std::max(std::max(bd, sd) - round_off, 0.0))) continue;
             }
             project_segment(xs, x, sg, trial);
+            ++projected;
             // Solid against solid: a face that looks the same way as the slave node's own
             // surface cannot be the one it touches. Without this a node on the boundary edge of
             // one block's face picks the other block's side face, at distance ~0, over the
@@ -1125,6 +1148,7 @@ class PenaltySurface final : public weft::Contact {
             choose();
           }
         }
+        last_best_[k] = best;
         V3 f_new{};
         double g_contact = 0.0;  // the penetration, where in contact
         double nshape[4] = {0, 0, 0, 0};
@@ -1335,6 +1359,7 @@ class PenaltySurface final : public weft::Contact {
       }
       }  // omp parallel
       stable = std::min(stable, stable_pass);
+      stats_.projected += projected;
       // What the nodes give the model, in node order (the serial loop's order of sums).
       double* f = s.force;
       for (int32_t k = p.first; k < p.first + p.count; ++k) {
@@ -1712,6 +1737,9 @@ class PenaltySurface final : public weft::Contact {
     }
   }
   std::vector<std::vector<NearBox>> near_;  // [threads] scratch of node_candidates
+  // Each slave node's segment of the last cycle (-1: none): force() projects it first. An
+  // order only, no result depends on it (not saved with the run state).
+  std::vector<int32_t> last_best_;
   // One scratch a thread of the largest team a parallel region can have (the solver sets the
   // thread count after bind).
   void reserve_scratch() {
@@ -1791,6 +1819,7 @@ class PenaltySurface final : public weft::Contact {
   // The incremental search (search(), INCR): box positions of the segment nodes [3 x the
   // largest tracked node index + 1], list positions of the slave nodes [3 slaves]; scratch.
   bool incremental_ = false;
+  bool warm_order_ = true;  // WARM
   std::vector<double> x_box_, x_list_;
   std::vector<uint8_t> moved_;   // [nodes] moved from its box position, this search
   std::vector<uint8_t> relist_;  // [slaves] gets a new list, this search
@@ -1809,6 +1838,7 @@ class PenaltySurface final : public weft::Contact {
   // Counts for WEFT_CONTACT_STATS (stderr at the end): searches, boxes and lists remade.
   struct Stats {
     int64_t full = 0, incremental = 0, reboxed = 0, relisted = 0, patched = 0;
+    int64_t projected = 0;  // projections of force()'s segment choice
     // Lists remade in force() (a list cut to K that failed its check): the threads count, a
     // relaxed atomic (rare: no cost worth a per-thread count, and no result depends on it).
     std::atomic<int64_t> force_relisted{0};
