@@ -24,3 +24,11 @@ target_include_directories(bench_searches PRIVATE ${PROJECT_SOURCE_DIR}/tests/ve
   ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(bench_searches PRIVATE WEFT_PLUGIN_BUILD_DIR="${WEFT_PLUGIN_BUILD_DIR}")
 add_dependencies(bench_searches weft_all_plugins)
+
+# Membrane kernel: scalar against lane packs in one process (bench/README.md, mem21).
+add_executable(bench_membrane bench_membrane.cpp)
+target_link_libraries(bench_membrane PRIVATE weft-core)
+target_include_directories(bench_membrane PRIVATE ${PROJECT_SOURCE_DIR}/tests/verification
+  ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(bench_membrane PRIVATE WEFT_PLUGIN_BUILD_DIR="${WEFT_PLUGIN_BUILD_DIR}")
+add_dependencies(bench_membrane weft_all_plugins)

@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <map>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -856,6 +859,128 @@ TEST(ShellMembrane, degenerate_element_is_reported_and_eroded_element_is_silent)
   std::fill(grp.v.begin(), grp.v.end(), 0.0);
   EXPECT_EQ(grp.cycle(1e-8), weft::Status::inverted);
   EXPECT_EQ(grp.bad, 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Lane packs (membrane_pack.h): the pack kernel must give the scalar kernel's results to the
+// bit, whatever the lane an element falls in, on distorted warped quadrilaterals, triangles,
+// eroded elements and block sizes that are not a multiple of the pack width (4).
+
+/// A group of n unconnected random elements: quadrilaterals distorted by up to 30 % of the
+/// edge in the plane and 10 % out of it, every third a triangle (node 4 = node 3).
+struct RandomMesh {
+  std::vector<double> nodes;
+  std::vector<int32_t> conn;
+};
+RandomMesh random_mesh(int n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double sq[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  RandomMesh m;
+  for (int e = 0; e < n; ++e) {
+    const double ox = 3.0 * e, oy = 0.5 * u(rng);
+    for (int a = 0; a < 4; ++a) {
+      m.nodes.push_back(ox + sq[a][0] + 0.3 * u(rng));
+      m.nodes.push_back(oy + sq[a][1] + 0.3 * u(rng));
+      m.nodes.push_back(0.1 * u(rng));
+    }
+    const int32_t b = 4 * e;
+    if (e % 3 == 2)
+      m.conn.insert(m.conn.end(), {b, b + 1, b + 2, b + 2});
+    else
+      m.conn.insert(m.conn.end(), {b, b + 1, b + 2, b + 3});
+  }
+  return m;
+}
+
+/// The same element group run by the scalar kernel (WEFT_MEMBRANE_SCALAR=1) and the packs.
+std::unique_ptr<Group> make_group(bool scalar, std::shared_ptr<MembraneTestElastic> m,
+                                  const weft::ElementConfig& cfg, const RandomMesh& mesh) {
+  if (scalar) setenv("WEFT_MEMBRANE_SCALAR", "1", 1);
+  auto g = std::make_unique<Group>(m, cfg, mesh.nodes, mesh.conn);
+  unsetenv("WEFT_MEMBRANE_SCALAR");
+  return g;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+TEST(ShellMembrane, pack_kernel_matches_the_scalar_kernel_bitwise) {
+  struct Variant {
+    int32_t aopt;
+    int ihq;
+    int istupd;
+  };
+  const Variant variants[] = {{-1, 1, 0}, {-1, 4, 1}, {0, 1, 1}, {0, 5, 0}};
+  for (const int n : {1, 3, 4, 5, 7, 13, 130}) {
+    for (const Variant& var : variants) {
+      SCOPED_TRACE("n " + std::to_string(n) + " aopt " + std::to_string(var.aopt) + " ihq " +
+                   std::to_string(var.ihq));
+      const RandomMesh mesh = random_mesh(n, 1000u + static_cast<uint32_t>(n));
+      auto m = yarn();
+      m->aopt = var.aopt;
+      const auto cfg = make_config(m->info(), {{"T1", kT}, {"ISTUPD", var.istupd}},
+                                   {{"IHQ", var.ihq}});
+      auto gs = make_group(true, m, cfg, mesh);
+      auto gp = make_group(false, m, cfg, mesh);
+      ASSERT_EQ(gs->init(), weft::Status::ok);
+      ASSERT_EQ(gp->init(), weft::Status::ok);
+      // Eroded before the run: every fifth element, and one made to look inverted (a dead
+      // element's geometry is not looked at).
+      for (int e = 4; e < n; e += 5) gs->alive[e] = gp->alive[e] = 0;
+      if (n > 4) {
+        for (int a = 0; a < 4; ++a)  // onto a line: zero area
+          gs->x[3 * mesh.conn[4 * 4 + a] + 1] = gs->x[3 * mesh.conn[4 * 4 + a] + 2] = 0.0;
+        gp->x = gs->x;
+      }
+      std::mt19937 rng(7u + static_cast<uint32_t>(n));
+      std::uniform_real_distribution<double> u(-1.0, 1.0);
+      const double dt = 2e-8;
+      for (int c = 0; c < 25; ++c) {
+        const double step = c == 0 ? 0.0 : dt;  // first cycle dt = 0, as in the core
+        for (size_t i = 0; i < gs->v.size(); ++i) gs->v[i] = 200.0 * u(rng);
+        if (c == 12 && n > 2) gs->alive[1] = 0;  // eroded in the run
+        gp->v = gs->v;
+        gp->alive = gs->alive;
+        ASSERT_EQ(gs->cycle(step), weft::Status::ok);
+        ASSERT_EQ(gp->cycle(step), weft::Status::ok);
+        ASSERT_TRUE(same_bits(gs->force, gp->force)) << "cycle " << c;
+        ASSERT_TRUE(same_bits(gs->stress, gp->stress)) << "cycle " << c;
+        ASSERT_TRUE(same_bits(gs->estate, gp->estate)) << "cycle " << c;
+        ASSERT_TRUE(same_bits(gs->sdt, gp->sdt)) << "cycle " << c;
+        ASSERT_TRUE(same_bits(gs->ie, gp->ie)) << "cycle " << c;
+        ASSERT_TRUE(same_bits(gs->he, gp->he)) << "cycle " << c;
+        for (size_t i = 0; i < gs->x.size(); ++i) gs->x[i] += step * gs->v[i];
+        gp->x = gs->x;
+      }
+      // The run did something: stress, hourglass work and a spin-turned stress.
+      EXPECT_GT(max_abs(gp->stress.data(), 6 * n), 0.0);
+      EXPECT_GT(max_abs(gp->he.data(), n), 0.0);
+    }
+  }
+}
+
+// The first inverted element in block order is reported by both kernels, wherever it sits in
+// its pack and whatever the later lanes hold.
+TEST(ShellMembrane, pack_kernel_reports_the_first_inverted_element_in_block_order) {
+  for (const int bad : {0, 2, 3, 5, 8}) {
+    for (const bool scalar : {true, false}) {
+      const RandomMesh mesh = random_mesh(10, 99u);
+      auto m = yarn();
+      auto g = make_group(scalar, m, make_config(m->info(), {{"T1", kT}}), mesh);
+      ASSERT_EQ(g->init(), weft::Status::ok);
+      ASSERT_EQ(g->cycle(0.0), weft::Status::ok);
+      // Collapse element bad and the one after it (same or next pack).
+      for (int e : {bad, bad + 1})
+        for (int a = 0; a < 4; ++a)  // onto a line: zero area
+          g->x[3 * mesh.conn[4 * e + a] + 1] = g->x[3 * mesh.conn[4 * e + a] + 2] = 0.0;
+      EXPECT_EQ(g->cycle(1e-8), weft::Status::inverted) << "scalar " << scalar;
+      EXPECT_EQ(g->bad, bad) << "scalar " << scalar;
+    }
+  }
 }
 
 }  // namespace

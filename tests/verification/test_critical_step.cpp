@@ -323,3 +323,81 @@ TEST(CriticalStep, global_step_check_makes_tssfac_1_stable_where_the_element_ste
   std::printf("regular block nu 0: scale %.4f; worst dt_element/dt_critical of the cases %.4f\n",
               scale, worst_ratio);
 }
+
+namespace {
+
+// A spring chain with viscous dampers, fixed at its left end: the linearised model of
+// time/critical_step.h without a mesh (y = K u + C u / tau).
+weft::LinearisedModel spring_chain(int n, double k, double c, double spread) {
+  weft::LinearisedModel lm;
+  lm.ndof = 3 * n;
+  lm.mass.assign(lm.ndof, 0.0);
+  lm.free.assign(lm.ndof, 0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(1.0, 1.0 + spread);
+  for (int i = 0; i < n; ++i) {
+    lm.mass[3 * i] = u(rng);
+    lm.free[3 * i] = i > 0 ? 1 : 0;
+    lm.node_ids.push_back(i + 1);
+  }
+  lm.n_elements = n - 1;
+  for (int e = 0; e + 1 < n; ++e) {
+    lm.element_ids.push_back(e + 1);
+    lm.element_parts.push_back(1);
+  }
+  lm.apply = [n, k, c](const std::vector<double>& uu, double tau, std::vector<double>& y,
+                       std::vector<double>* share) {
+    y.assign(uu.size(), 0.0);
+    for (int e = 0; e + 1 < n; ++e) {
+      const double d = uu[3 * (e + 1)] - uu[3 * e];
+      const double f = (k + c / tau) * d;
+      y[3 * e] -= f;
+      y[3 * (e + 1)] += f;
+      if (share) (*share)[e] = f * d;
+    }
+  };
+  return lm;
+}
+
+}  // namespace
+
+// accept_ratio (the run's global step check): one call gives the figures the check got from
+// two (a one-step call, then a fixed-point call), to the bit, with fewer applications; where
+// the first run proves dt_start, the call stops there as the one-step call did.
+TEST(CriticalStep, accept_ratio_gives_the_two_call_figures_in_one_call) {
+  for (const double start_factor : {0.5, 0.999, 1.2}) {
+    const weft::LinearisedModel lm = spring_chain(200, 1e6, 2.0, 0.5);
+    // Step of the stiffest spring between the lightest masses: 2 / sqrt(4 k / m_min).
+    const double dt0 = start_factor * 2.0 / std::sqrt(4.0 * 1e6 / 1.0);
+    weft::CriticalStepOptions co;
+    co.lanczos_steps = 20;
+    co.restarts = 2;
+    co.tolerance = 1e-3;
+    co.damped_only = true;
+    co.fixed_point_tolerance = 1e-3;
+    co.fixed_point_steps = 1;
+    weft::CriticalStep two = weft::estimate_critical_step(lm, dt0, co);
+    int applications = two.iterations;
+    const bool proven =
+        dt0 * std::sqrt(1.0 + two.residual) / two.dt_critical <= weft::kStepMargin;
+    if (!proven) {
+      co.fixed_point_steps = 6;
+      two = weft::estimate_critical_step(lm, dt0, co);
+      applications += two.iterations;
+    }
+    co.fixed_point_steps = 6;
+    co.accept_ratio = weft::kStepMargin;
+    const weft::CriticalStep one = weft::estimate_critical_step(lm, dt0, co);
+    SCOPED_TRACE("start factor " + std::to_string(start_factor));
+    EXPECT_EQ(one.dt_critical, two.dt_critical);
+    EXPECT_EQ(one.residual, two.residual);
+    EXPECT_EQ(one.element_id, two.element_id);
+    EXPECT_EQ(one.node_id, two.node_id);
+    EXPECT_EQ(proven, start_factor < 0.9);
+    if (proven)
+      EXPECT_EQ(one.iterations, applications);
+    else
+      EXPECT_LT(one.iterations, applications);
+    EXPECT_GT(one.dt_critical, 0.0);
+  }
+}

@@ -126,8 +126,12 @@ CriticalStep estimate_critical_step(const LinearisedModel& lm, double dt_start,
     if (!(cp.theta > 0.0)) break;
     const double dt_new = 2.0 / std::sqrt(cp.theta);
     const bool done = std::fabs(dt_new - dt) <= o.fixed_point_tolerance * dt;
+    // Only a run at dt_start itself proves dt_start (damped_only: the first run is there).
+    const bool proven = it == 0 && dt == dt_start && o.accept_ratio > 0.0 &&
+                        dt_start * std::sqrt(1.0 + std::max(kp.residual, cp.residual)) / dt_new <=
+                            o.accept_ratio;
     dt = dt_new;
-    if (done) break;
+    if (done || proven) break;
   }
   r.dt_critical = dt;
   r.converged = kp.converged && cp.converged;

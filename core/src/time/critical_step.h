@@ -38,6 +38,13 @@ struct CriticalStepOptions {
   bool damped_only = false;
   double fixed_point_tolerance = 1e-6;
   int fixed_point_steps = 12;
+  // > 0: stop the fixed point after its first run (at dt_start) when that run already proves
+  // dt_start safe, dt_start sqrt(1 + residual) / (2 / sqrt(theta)) <= accept_ratio (g grows
+  // with dt, so g(dt_start) >= dt_start / accept_ratio bounds the fixed point from below);
+  // otherwise go on from that run. One call then does what the run's check did with two
+  // (a one-step call, then a fixed-point call whose first run repeated the first call's,
+  // bit for bit, from the same seed): the same figures at half the operator applications.
+  double accept_ratio = 0.0;
 };
 
 struct CriticalStep {

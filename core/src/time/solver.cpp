@@ -2427,20 +2427,17 @@ RunResult Solver::run() {
     // First one Lanczos run at dt = the element step: the fixed-point map g(dt) =
     // 2/sqrt(lambda(dt)) grows with dt, so g(dt_element) >= dt_element / kStepMargin already
     // proves dt_element below the critical step with the margin (the common case, 20-60
-    // operator applications); only otherwise is the fixed point solved.
+    // operator applications); only otherwise is the fixed point solved, going on from that
+    // run (accept_ratio: one call, the figures of the former two, half the applications).
     CriticalStepOptions co;
     co.lanczos_steps = 20;
     co.restarts = 2;
     co.tolerance = 1e-3;
     co.damped_only = true;
     co.fixed_point_tolerance = 1e-3;
-    co.fixed_point_steps = 1;
+    co.fixed_point_steps = 6;
+    co.accept_ratio = kStepMargin;
     CriticalStep c = critical_step(co);
-    if (c.dt_critical > 0.0 && c.dt_element > 0.0 &&
-        c.dt_element * std::sqrt(1.0 + c.residual) / c.dt_critical > kStepMargin) {
-      co.fixed_point_steps = 6;
-      c = critical_step(co);
-    }
     ++res.step_checks;
     if (!(c.dt_critical > 0.0) || !(c.dt_element > 0.0) || !std::isfinite(c.dt_element)) return false;
     // The top Ritz value converges from below: lambda_max <= theta (1 + relative residual).

@@ -30,11 +30,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "../common/shell_frame.h"
+#include "membrane_pack.h"
 #include "../common/shell_init.h"
 #include "weft/element.h"
 #include "weft/plugin.h"
@@ -203,6 +205,9 @@ class ShellMembrane final : public weft::Element {
     if (ihq_ == 0) ihq_ = 1;  // LS-DYNA: IHQ 0 = default = 1
     stiffness_hg_ = ihq_ == 4 || ihq_ == 5;
     spin_correct_ = aopt_ < 0;
+    // The scalar kernel on request: the reference the pack kernel is tested against.
+    const char* sc = std::getenv("WEFT_MEMBRANE_SCALAR");
+    packs_ = !(sc && sc[0] == '1');
     weft::shell::section_thickness(c.section, t_section_);
     for (int i = 0; i < 3; ++i) a_vector_[i] = c.material.a_vector[i];
   }
@@ -274,6 +279,13 @@ class ShellMembrane final : public weft::Element {
   }
 
   Status internal_forces(ElementBlock& b) const override {
+    return packs_ ? run<kPack>(b) : run<1>(b);
+  }
+
+  /// W = 1: the scalar kernel (the reference of the pack tests, WEFT_MEMBRANE_SCALAR=1);
+  /// W = kPack: pass 1 (frames, strain increment, spin) in lane packs of W elements.
+  template <int W>
+  Status run(ElementBlock& b) const {
     const int32_t n = b.n;
     const double dt = b.dt;
     double* deps = b.scratch;
@@ -295,6 +307,12 @@ class ShellMembrane final : public weft::Element {
 
     // Pass 1: membrane strain increment in the frame at x^n; scratch only (an inverted
     // element leaves the persistent arrays untouched).
+    if constexpr (W > 1) {
+      for (int32_t e0 = 0; e0 < n; e0 += W) {
+        const Status ps = pass1_pack<W>(b, e0, std::min<int32_t>(W, n - e0), alive, frames.data());
+        if (ps != Status::ok) return ps;
+      }
+    } else
     for (int32_t e = 0; e < n; ++e) {
       double* de = deps + 6 * e;
       const double* sig = b.stress + 6 * e;
@@ -510,13 +528,194 @@ class ShellMembrane final : public weft::Element {
   }
 
  private:
+  static constexpr int kPack = 4;
+
+  /// Pass 1 for the elements e0 .. e0 + nl - 1 (nl <= W) as one lane pack: the scalar loop's
+  /// statements per lane, in its order (membrane_pack.h). Lanes past nl and dead elements run
+  /// on a unit square at rest and are discarded. The first failing element in block order is
+  /// reported, as by the scalar loop.
+  template <int W>
+  Status pass1_pack(ElementBlock& b, int32_t e0, int nl, const uint8_t* alive,
+                    Frame* frames) const {
+    const int32_t n = b.n;
+    const double dt = b.dt;
+    double* deps = b.scratch;
+    double* sig_old = deps + 6 * n;
+    double* angle = sig_old + 6 * n + n;
+    double* geo = angle + 2 * n;
+    unsigned char act[W];
+    for (int l = 0; l < W; ++l) act[l] = l < nl && alive[e0 + l];
+    for (int l = 0; l < nl; ++l) {
+      const int32_t e = e0 + l;
+      double* de = deps + 6 * e;
+      const double* sig = b.stress + 6 * e;
+      for (int k = 0; k < 6; ++k) {
+        de[k] = 0.0;
+        sig_old[6 * e + k] = sig[k];
+      }
+      angle[e] = b.elem_state[kStateSize * e + kStAngle];
+    }
+    alignas(64) double x[12][W], v[12][W], xh[12][W];
+    constexpr double kSquare[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+    for (int l = 0; l < W; ++l) {
+      if (act[l]) {
+        const int32_t* cn = b.conn + kNpe * (e0 + l);
+        for (int a = 0; a < kNpe; ++a)
+          for (int i = 0; i < 3; ++i) {
+            x[3 * a + i][l] = b.nodes.x[3 * cn[a] + i];
+            v[3 * a + i][l] = b.nodes.v[3 * cn[a] + i];
+          }
+      } else {
+        for (int k = 0; k < 12; ++k) {
+          x[k][l] = kSquare[k];
+          v[k][l] = 0.0;
+        }
+      }
+    }
+    for (int k = 0; k < 12; ++k)
+      for (int l = 0; l < W; ++l) xh[k][l] = x[k][l] - 0.5 * dt * v[k][l];
+    alignas(64) weft::shell::FrameW<W> fh, fn, fp;
+    double okh[W], okn[W], okp[W];
+    weft::shell::make_frames(xh, fh, okh);
+    weft::shell::make_frames(x, fn, okn);
+    const bool spin = spin_correct_ && dt > 0.0;
+    if (spin) {
+      alignas(64) double xp[12][W];
+      for (int k = 0; k < 12; ++k)
+        for (int l = 0; l < W; ++l) xp[k][l] = x[k][l] - dt * v[k][l];
+      weft::shell::make_frames(xp, fp, okp);
+    }
+    for (int l = 0; l < W; ++l)
+      if (act[l] && (okh[l] == 0.0 || okn[l] == 0.0 || (spin && okp[l] == 0.0))) {
+        b.bad_index = e0 + l;
+        return Status::inverted;
+      }
+    // Strain rate in the mid-step frame, turned into the frame at x^n (scalar loop's order).
+    double de0[W], de1[W], de3[W];
+    for (int l = 0; l < W; ++l) {
+      double d11 = 0.0, d22 = 0.0, d12 = 0.0;
+      for (int a = 0; a < kNpe; ++a) {
+        const double vx = v[3 * a][l] * fh.e1[0][l] + v[3 * a + 1][l] * fh.e1[1][l] +
+                          v[3 * a + 2][l] * fh.e1[2][l];
+        const double vy = v[3 * a][l] * fh.e2[0][l] + v[3 * a + 1][l] * fh.e2[1][l] +
+                          v[3 * a + 2][l] * fh.e2[2][l];
+        d11 += fh.bx[a][l] * vx;
+        d22 += fh.by[a][l] * vy;
+        d12 += fh.by[a][l] * vx + fh.bx[a][l] * vy;
+      }
+      const double inv2a = 1.0 / (2.0 * fh.area[l]);
+      d11 *= inv2a;
+      d22 *= inv2a;
+      d12 *= 0.5 * inv2a;
+      auto dotl = [&](const double (&p)[3][W], const double (&q)[3][W]) {
+        return p[0][l] * q[0][l] + p[1][l] * q[1][l] + p[2][l] * q[2][l];
+      };
+      const double m11 = dotl(fn.e1, fh.e1), m12 = dotl(fn.e1, fh.e2);
+      const double m21 = dotl(fn.e2, fh.e1), m22 = dotl(fn.e2, fh.e2);
+      const double dn11 = m11 * m11 * d11 + 2.0 * m11 * m12 * d12 + m12 * m12 * d22;
+      const double dn22 = m21 * m21 * d11 + 2.0 * m21 * m22 * d12 + m22 * m22 * d22;
+      const double dn12 = m11 * m21 * d11 + (m11 * m22 + m12 * m21) * d12 + m12 * m22 * d22;
+      de0[l] = dn11 * dt;
+      de1[l] = dn22 * dt;
+      de3[l] = 2.0 * dn12 * dt;
+    }
+    weft::shell::Lanes<W> sy{}, sx{};
+    if (spin) spin_args_lanes<W>(fp, fh, fn, v, dt, sy, sx);
+    for (int l = 0; l < W; ++l) {
+      if (!act[l]) continue;
+      const int32_t e = e0 + l;
+      weft::shell::lane_frame(fn, l, frames[e]);
+      double* de = deps + 6 * e;
+      de[0] = de0[l];
+      de[1] = de1[l];
+      de[3] = de3[l];
+      geo[kScGeo * e] = fh.area[l];
+      geo[kScGeo * e + 1] = 0.0;
+      if (spin) {
+        const double theta = std::atan2(sy[l], sx[l]);
+        geo[kScGeo * e + 1] = theta;
+        rotate_in_plane(sig_old + 6 * e, theta);
+      }
+    }
+    return Status::ok;
+  }
+
+  /// spin_args for a pack: its statements on lane vectors (membrane_pack.h).
+  template <int W>
+  static void spin_args_lanes(const weft::shell::FrameW<W>& fp, const weft::shell::FrameW<W>& fh,
+                              const weft::shell::FrameW<W>& fn, const double (&va)[12][W],
+                              double dt, weft::shell::Lanes<W>& sy, weft::shell::Lanes<W>& sx) {
+    using V = weft::shell::Lanes<W>;
+    auto ld = [](const double* p) {
+      V r;
+      __builtin_memcpy(&r, p, sizeof(V));
+      return r;
+    };
+    V v[12];
+    for (int k = 0; k < 12; ++k) v[k] = ld(va[k]);
+    V eh[3][3], en[2][3], ep[2][3];
+    for (int i = 0; i < 3; ++i) {
+      eh[0][i] = ld(fh.e1[i]);
+      eh[1][i] = ld(fh.e2[i]);
+      eh[2][i] = ld(fh.e3[i]);
+      en[0][i] = ld(fn.e1[i]);
+      en[1][i] = ld(fn.e2[i]);
+      ep[0][i] = ld(fp.e1[i]);
+      ep[1][i] = ld(fp.e2[i]);
+    }
+    const V inv2a = 1.0 / (2.0 * ld(fh.area));
+    const V zero = V{} * 0.0;
+    V l[3][2] = {{zero, zero}, {zero, zero}, {zero, zero}};
+    for (int a = 0; a < kNpe; ++a) {
+      const V bx = ld(fh.bx[a]), by = ld(fh.by[a]);
+      for (int i = 0; i < 3; ++i) {
+        const V vi = v[3 * a] * eh[i][0] + v[3 * a + 1] * eh[i][1] + v[3 * a + 2] * eh[i][2];
+        l[i][0] += bx * vi * inv2a;
+        l[i][1] += by * vi * inv2a;
+      }
+    }
+    V am[3][3];
+    for (auto& r : am)
+      for (auto& c : r) c = zero;
+    am[0][1] = 0.25 * dt * (l[0][1] - l[1][0]);
+    am[0][2] = -0.5 * dt * l[2][0];
+    am[1][2] = -0.5 * dt * l[2][1];
+    am[1][0] = -am[0][1];
+    am[2][0] = -am[0][2];
+    am[2][1] = -am[1][2];
+    const V w2 = am[0][1] * am[0][1] + am[0][2] * am[0][2] + am[1][2] * am[1][2];
+    V q[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        V a2 = zero;
+        for (int k = 0; k < 3; ++k) a2 += am[i][k] * am[k][j];
+        q[i][j] = (i == j ? 1.0 : 0.0) + 2.0 * (am[i][j] + a2) / (1.0 + w2);
+      }
+    V m1[2][3], m2[3][2];
+    for (int i = 0; i < 3; ++i)
+      for (int al = 0; al < 2; ++al) {
+        m1[al][i] = en[al][0] * eh[i][0] + en[al][1] * eh[i][1] + en[al][2] * eh[i][2];
+        m2[i][al] = eh[i][0] * ep[al][0] + eh[i][1] * ep[al][1] + eh[i][2] * ep[al][2];
+      }
+    V p[2][2];
+    for (int al = 0; al < 2; ++al)
+      for (int be = 0; be < 2; ++be) {
+        V acc = zero;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) acc += m1[al][i] * q[i][j] * m2[j][be];
+        p[al][be] = acc;
+      }
+    sy = p[1][0] - p[0][1];
+    sx = p[0][0] + p[1][1];
+  }
+
   /// In-plane angle by which the stress components, written in the frame at x^{n-1}, must turn
   /// to be written in the frame at x^n when the stress follows the material spin: the 2x2
   /// block of P = F_n^T Q F_{n-1}, Q the Hughes-Winget rotation of the mid-step spin. The
   /// spin comes from the membrane velocity gradient; the normal fibre is taken to turn with the
   /// surface (no transverse shear), which gives the out-of-plane spin components.
-  static double spin_angle(const Frame& fp, const Frame& fh, const Frame& fn, const double* v,
-                           double dt) {
+  static void spin_args(const Frame& fp, const Frame& fh, const Frame& fn, const double* v,
+                        double dt, double& sy, double& sx) {
     const double inv2a = 1.0 / (2.0 * fh.area);
     double l[3][2] = {{0, 0}, {0, 0}, {0, 0}};  // dv_i/dx_beta in the mid-step frame
     const double* eh[3] = {fh.e1, fh.e2, fh.e3};
@@ -559,7 +758,14 @@ class ShellMembrane final : public weft::Element {
         p[al][be] = acc;
       }
     // Nearest rotation of the 2x2 block (it is one exactly unless the plane warps).
-    return std::atan2(p[1][0] - p[0][1], p[0][0] + p[1][1]);
+    sy = p[1][0] - p[0][1];
+    sx = p[0][0] + p[1][1];
+  }
+  static double spin_angle(const Frame& fp, const Frame& fh, const Frame& fn, const double* v,
+                           double dt) {
+    double sy, sx;
+    spin_args(fp, fh, fn, v, dt, sy, sx);
+    return std::atan2(sy, sx);
   }
 
   /// sigma' = R sigma R^T for the in-plane components, R the rotation by theta; the
@@ -581,6 +787,7 @@ class ShellMembrane final : public weft::Element {
   bool stiffness_hg_ = false;
   bool update_thickness_ = false;  // *CONTROL_SHELL ISTUPD 1 (3)
   bool spin_correct_ = true;  // isotropic: stress follows the material spin (see top)
+  bool packs_ = true;         // pass 1 in lane packs (false: WEFT_MEMBRANE_SCALAR=1)
   double t_section_[4] = {0, 0, 0, 0};
   double a_vector_[3] = {1, 0, 0};
 };
