@@ -367,8 +367,10 @@ weft::LinearisedModel spring_chain(int n, double k, double c, double spread) {
 TEST(CriticalStep, accept_ratio_gives_the_two_call_figures_in_one_call) {
   for (const double start_factor : {0.5, 0.999, 1.2}) {
     const weft::LinearisedModel lm = spring_chain(200, 1e6, 2.0, 0.5);
-    // Step of the stiffest spring between the lightest masses: 2 / sqrt(4 k / m_min).
-    const double dt0 = start_factor * 2.0 / std::sqrt(4.0 * 1e6 / 1.0);
+    // The start at a fraction of the chain's critical step (default options: converged).
+    const double dt_ref = weft::estimate_critical_step(lm, 1e-3, {}).dt_critical;
+    ASSERT_GT(dt_ref, 0.0);
+    const double dt0 = start_factor * dt_ref;
     weft::CriticalStepOptions co;
     co.lanczos_steps = 20;
     co.restarts = 2;
