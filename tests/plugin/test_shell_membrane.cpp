@@ -867,7 +867,8 @@ TEST(ShellMembrane, degenerate_element_is_reported_and_eroded_element_is_silent)
 // eroded elements and block sizes that are not a multiple of the pack width (4).
 
 /// A group of n unconnected random elements: quadrilaterals distorted by up to 30 % of the
-/// edge in the plane and 10 % out of it, every third a triangle (node 4 = node 3).
+/// edge in the plane and 10 % out of it, every eleventh a triangle (node 4 = node 3): most packs
+/// of 4 hold quadrilaterals only (run in lanes), the others are run one element at a time.
 struct RandomMesh {
   std::vector<double> nodes;
   std::vector<int32_t> conn;
@@ -885,7 +886,7 @@ RandomMesh random_mesh(int n, uint32_t seed) {
       m.nodes.push_back(0.1 * u(rng));
     }
     const int32_t b = 4 * e;
-    if (e % 3 == 2)
+    if (e % 11 == 2)
       m.conn.insert(m.conn.end(), {b, b + 1, b + 2, b + 2});
     else
       m.conn.insert(m.conn.end(), {b, b + 1, b + 2, b + 3});
@@ -928,9 +929,9 @@ TEST(ShellMembrane, pack_kernel_matches_the_scalar_kernel_bitwise) {
       auto gp = make_group(false, m, cfg, mesh);
       ASSERT_EQ(gs->init(), weft::Status::ok);
       ASSERT_EQ(gp->init(), weft::Status::ok);
-      // Eroded before the run: every fifth element, and one made to look inverted (a dead
+      // Eroded before the run: every thirteenth element, and one made to look inverted (a dead
       // element's geometry is not looked at).
-      for (int e = 4; e < n; e += 5) gs->alive[e] = gp->alive[e] = 0;
+      for (int e = 4; e < n; e += 13) gs->alive[e] = gp->alive[e] = 0;
       if (n > 4) {
         for (int a = 0; a < 4; ++a)  // onto a line: zero area
           gs->x[3 * mesh.conn[4 * 4 + a] + 1] = gs->x[3 * mesh.conn[4 * 4 + a] + 2] = 0.0;

@@ -394,6 +394,17 @@ class ShellMembrane final : public weft::Element {
 
     // Pass 3: thickness, forces, hourglass, energies, stable step.
     for (int32_t e = 0; e < n; ++e) {
+      if constexpr (W > 1) {
+        // A whole pack of live quadrilaterals in lanes; any other element one at a time.
+        bool whole = e % W == 0 && e + W <= n;
+        for (int l = 0; whole && l < W; ++l)
+          whole = alive[e + l] && b.conn[kNpe * (e + l) + 3] != b.conn[kNpe * (e + l) + 2];
+        if (whole) {
+          pass3_pack<W>(b, e, frames.data(), deps, sig_old, snd, geo);
+          e += W - 1;
+          continue;
+        }
+      }
       double* f = b.force + 3 * kNpe * e;
       for (int k = 0; k < 3 * kNpe; ++k) f[k] = 0.0;
       if (!alive[e]) {
@@ -638,6 +649,134 @@ class ShellMembrane final : public weft::Element {
       }
     }
     return Status::ok;
+  }
+
+  /// Pass 3 for W live quadrilaterals e0 .. e0 + W - 1: the scalar loop's statements on lane
+  /// vectors, in its order (exp, cos, sin per lane from libm).
+  template <int W>
+  void pass3_pack(ElementBlock& b, int32_t e0, const Frame* frames, const double* deps,
+                  const double* sig_old, const double* snd, const double* geo) const {
+    using V = weft::shell::Lanes<W>;
+    const double dt = b.dt;
+    V x[12], v[12];
+    for (int l = 0; l < W; ++l) {
+      const int32_t* cn = b.conn + kNpe * (e0 + l);
+      for (int a = 0; a < kNpe; ++a)
+        for (int i = 0; i < 3; ++i) {
+          x[3 * a + i][l] = b.nodes.x[3 * cn[a] + i];
+          v[3 * a + i][l] = b.nodes.v[3 * cn[a] + i];
+        }
+    }
+    V e1[3], e2[3], xl[4], yl[4], bx[4], by[4], area;
+    V de[6], so[6], s[6], t_old, t_new, t_mid, geo0, hgx, hgy, ms, c;
+    for (int l = 0; l < W; ++l) {
+      const int32_t e = e0 + l;
+      const Frame& fr = frames[e];
+      for (int i = 0; i < 3; ++i) {
+        e1[i][l] = fr.e1[i];
+        e2[i][l] = fr.e2[i];
+      }
+      for (int a = 0; a < 4; ++a) {
+        xl[a][l] = fr.xl[a];
+        yl[a][l] = fr.yl[a];
+        bx[a][l] = fr.bx[a];
+        by[a][l] = fr.by[a];
+      }
+      area[l] = fr.area;
+      double* st = b.elem_state + kStateSize * e;
+      for (int k = 0; k < 6; ++k) {
+        de[k][l] = deps[6 * e + k];
+        so[k][l] = sig_old[6 * e + k];
+        s[k][l] = b.stress[6 * e + k];
+      }
+      t_old[l] = st[kStT];
+      t_new[l] = update_thickness_ ? t_old[l] * std::exp(de[2][l]) : t_old[l];
+      t_mid[l] = update_thickness_ ? t_old[l] * std::exp(0.5 * de[2][l]) : t_old[l];
+      st[kStT] = t_new[l];
+      geo0[l] = geo[kScGeo * e];
+      hgx[l] = st[kStHgX];
+      hgy[l] = st[kStHgY];
+      ms[l] = b.mass_scale ? b.mass_scale[e] : 1.0;
+      double cl = snd[e];
+      if (!(cl > 0.0) || !std::isfinite(cl)) cl = c0_;
+      c[l] = cl;
+    }
+    const V zero = V{} * 0.0;
+    V w = zero;
+    for (int k = 0; k < 6; ++k) w += 0.5 * (so[k] + s[k]) * de[k];
+    const V die = w * geo0 * t_mid;
+    V fl[4][2];
+    for (int a = 0; a < kNpe; ++a) {
+      fl[a][0] = 0.5 * t_new * (bx[a] * s[0] + by[a] * s[3]);
+      fl[a][1] = 0.5 * t_new * (bx[a] * s[3] + by[a] * s[1]);
+    }
+    V ehg = zero, rx = zero, ry = zero;
+    if (qm_ > 0.0) {
+      constexpr double h[4] = {1.0, -1.0, 1.0, -1.0};
+      V hx = zero, hy = zero;
+      for (int a = 0; a < kNpe; ++a) {
+        hx += h[a] * xl[a];
+        hy += h[a] * yl[a];
+      }
+      const V inv2a = 1.0 / (2.0 * area);
+      V gam[4], qx = zero, qy = zero;
+      for (int a = 0; a < kNpe; ++a) {
+        gam[a] = h[a] - (hx * bx[a] + hy * by[a]) * inv2a;
+        qx += gam[a] * (v[3 * a] * e1[0] + v[3 * a + 1] * e1[1] + v[3 * a + 2] * e1[2]);
+        qy += gam[a] * (v[3 * a] * e2[0] + v[3 * a + 1] * e2[1] + v[3 * a + 2] * e2[2]);
+      }
+      if (!stiffness_hg_) {
+        const V cv = qm_ * rho_ * weft::shell::lanes_sqrt<W>(ms) * c * t_new *
+                     weft::shell::lanes_sqrt<W>(area) / 4.0;
+        rx = cv * qx;
+        ry = cv * qy;
+        ehg = 0.5 * ((hgx + rx) * qx + (hgy + ry) * qy) * dt;
+      } else {
+        V b2 = zero;
+        for (int a = 0; a < kNpe; ++a) b2 += bx[a] * bx[a] + by[a] * by[a];
+        const V kh = qm_ * youngs_ * t_new * b2 / (32.0 * area);
+        V ct, sn;
+        for (int l = 0; l < W; ++l) {
+          const double th = geo[kScGeo * (e0 + l) + 1];
+          ct[l] = std::cos(th);
+          sn[l] = std::sin(th);
+        }
+        const V ox = ct * hgx - sn * hgy;
+        const V oy = sn * hgx + ct * hgy;
+        rx = ox + kh * qx * dt;
+        ry = oy + kh * qy * dt;
+        ehg = 0.5 * ((ox + rx) * qx + (oy + ry) * qy) * dt;
+      }
+      for (int a = 0; a < kNpe; ++a) {
+        fl[a][0] += gam[a] * rx;
+        fl[a][1] += gam[a] * ry;
+      }
+    }
+    // Characteristic length of the quadrilateral: area / longest side (char_length).
+    V l2[4];
+    for (int a = 0; a < 4; ++a) {
+      const int bnode = (a + 1) % 4;
+      V d[3];
+      for (int i = 0; i < 3; ++i) d[i] = x[3 * bnode + i] - x[3 * a + i];
+      l2[a] = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    }
+    V m2;
+    for (int l = 0; l < W; ++l) m2[l] = std::max({l2[0][l], l2[1][l], l2[2][l], l2[3][l]});
+    const V sdt = area / weft::shell::lanes_sqrt<W>(m2) / c;
+    for (int l = 0; l < W; ++l) {
+      const int32_t e = e0 + l;
+      b.internal_energy[e] += die[l];
+      if (qm_ > 0.0) {
+        double* st = b.elem_state + kStateSize * e;
+        st[kStHgX] = rx[l];
+        st[kStHgY] = ry[l];
+        b.hourglass_energy[e] += ehg[l];
+      }
+      double* f = b.force + 3 * kNpe * e;
+      for (int a = 0; a < kNpe; ++a)
+        for (int i = 0; i < 3; ++i) f[3 * a + i] = fl[a][0][l] * e1[i][l] + fl[a][1][l] * e2[i][l];
+      b.stable_dt[e] = sdt[l];
+    }
   }
 
   /// spin_args for a pack: its statements on lane vectors (membrane_pack.h).
