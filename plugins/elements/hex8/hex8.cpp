@@ -59,6 +59,10 @@
 /// spin are evaluated on the mid-step geometry x^{n-1/2} = x^n - dt/2 v, which makes the strain
 /// increment of a rigid rotation exactly zero and the Hughes-Winget rotation exactly the rigid
 /// rotation (Cayley transform). Forces are B^T sigma at x^n.
+///
+/// Packs: ELFORM 1's strain pass runs over packs of kLanes elements side by side (hex8_pack.h:
+/// the same template code as one element, lane by lane, so the bits are those of one element
+/// at a time).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -66,6 +70,7 @@
 #include <string>
 #include <vector>
 
+#include "hex8_pack.h"
 #include "weft/element.h"
 #include "weft/plugin.h"
 
@@ -80,6 +85,8 @@ using weft::MaterialInfo;
 using weft::Status;
 
 constexpr int kNpe = 8;
+/// Elements per pack of the ELFORM 1 kernel (hex8_pack.h).
+constexpr int kLanes = 4;
 
 /// Node relabelings that are rotations of the reference cube taking node 0 to node a (LS-DYNA
 /// numbering: 0-3 bottom face, 4-7 top face). The volume derivative formula is written for
@@ -201,31 +208,31 @@ inline double gp_gradient(const double* x, int g, double* dndx) {
 /// Hughes-Winget rotation Q = (I - A)^-1 (I + A), A = W dt/2, of the velocity gradient l, in
 /// closed form Q = I + 2 (A + A^2) / (1 + |w|^2) with w the axial vector of A; returns
 /// Q sig Q^T in Voigt form.
-inline void hughes_winget(const double (&l)[3][3], double dt, const double* sig, double* q,
-                          double* out) {
-  double am[3][3];
+template <class T>
+inline void hughes_winget(const T (&l)[3][3], double dt, const T* sig, T* q, T* out) {
+  T am[3][3];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) am[i][j] = 0.25 * dt * (l[i][j] - l[j][i]);
-  const double w2 = am[0][1] * am[0][1] + am[0][2] * am[0][2] + am[1][2] * am[1][2];
+  const T w2 = am[0][1] * am[0][1] + am[0][2] * am[0][2] + am[1][2] * am[1][2];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
-      double a2 = 0.0;
+      T a2 = 0.0;
       for (int k = 0; k < 3; ++k) a2 += am[i][k] * am[k][j];
       q[3 * i + j] = (i == j ? 1.0 : 0.0) + 2.0 * (am[i][j] + a2) / (1.0 + w2);
     }
-  const double s[3][3] = {{sig[0], sig[3], sig[5]}, {sig[3], sig[1], sig[4]},
-                          {sig[5], sig[4], sig[2]}};
-  double qs[3][3];
+  const T s[3][3] = {{sig[0], sig[3], sig[5]}, {sig[3], sig[1], sig[4]},
+                     {sig[5], sig[4], sig[2]}};
+  T qs[3][3];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
-      double acc = 0.0;
+      T acc = 0.0;
       for (int k = 0; k < 3; ++k) acc += q[3 * i + k] * s[k][j];
       qs[i][j] = acc;
     }
-  double r[3][3];
+  T r[3][3];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
-      double acc = 0.0;
+      T acc = 0.0;
       for (int k = 0; k < 3; ++k) acc += qs[i][k] * q[3 * j + k];
       r[i][j] = acc;
     }
@@ -241,14 +248,13 @@ inline void hughes_winget(const double (&l)[3][3], double dt, const double* sig,
 /// vectorises; the division by 12 in a loop of its own), each with the operations of the
 /// one-node form in the same order, so the values are the same to the bit (25 % less time
 /// than one node at a time).
-inline void dvol8(const double* y, const double* z, double* out) {
-  double t[kNpe];
+template <class T>
+inline void dvol8(const T* y, const T* z, T* out) {
+  T t[kNpe];
   for (int a = 0; a < kNpe; ++a) {
     const int* p = kPerm[a];
-    const double y2 = y[p[1]], y3 = y[p[2]], y4 = y[p[3]], y5 = y[p[4]], y6 = y[p[5]],
-                 y8 = y[p[7]];
-    const double z2 = z[p[1]], z3 = z[p[2]], z4 = z[p[3]], z5 = z[p[4]], z6 = z[p[5]],
-                 z8 = z[p[7]];
+    const T y2 = y[p[1]], y3 = y[p[2]], y4 = y[p[3]], y5 = y[p[4]], y6 = y[p[5]], y8 = y[p[7]];
+    const T z2 = z[p[1]], z3 = z[p[2]], z4 = z[p[3]], z5 = z[p[4]], z6 = z[p[5]], z8 = z[p[7]];
     t[a] = y2 * ((z6 - z3) - (z4 - z5)) + y3 * (z2 - z4) + y4 * ((z3 - z8) - (z5 - z2)) +
            y5 * ((z8 - z6) - (z2 - z4)) + y6 * (z5 - z2) + y8 * (z4 - z5);
   }
@@ -257,14 +263,15 @@ inline void dvol8(const double* y, const double* z, double* out) {
 
 /// x[i*8 + a] (component-major) -> b[i*8 + a] = dV/dx_{a,i}, returns the exact volume
 /// (V = 1/3 sum x.dV/dx: the volume is homogeneous of degree 3 in the coordinates).
-inline double volume_gradient(const double* x, double* b) {
-  const double* X = x;
-  const double* Y = x + 8;
-  const double* Z = x + 16;
+template <class T>
+inline T volume_gradient(const T* x, T* b) {
+  const T* X = x;
+  const T* Y = x + 8;
+  const T* Z = x + 16;
   dvol8(Y, Z, b);
   dvol8(Z, X, b + 8);
   dvol8(X, Y, b + 16);
-  double v3 = 0.0;
+  T v3 = 0.0;
   for (int a = 0; a < kNpe; ++a) v3 += b[a] * X[a] + b[8 + a] * Y[a] + b[16 + a] * Z[a];
   return v3 / 3.0;
 }
@@ -614,51 +621,13 @@ class Hex8 final : public weft::Element {
       for (int32_t e = 0; e < n; ++e) alive[e] = 1;
     }
 
-    // Pass 1: strain increment and rotated old stress. Writes scratch only, so an inverted
-    // element leaves every persistent array as it was (and the core may erode it and run the block again: *CONTROL_SOLID PSFAIL).
-    for (int32_t e = 0; e < n; ++e) {
-      double* de = deps + 6 * e;
-      double* so = sig_old + 6 * e;
-      double* gs = geo + kScGeo * e;
-      const double* sig = b.stress + 6 * e;
-      if (!alive[e]) {
-        for (int k = 0; k < 6; ++k) { de[k] = 0.0; so[k] = sig[k]; }
-        gs[kScVn] = 0.0;  // no geometry this cycle (pass 3 reads it as: dead before the call)
-        continue;
-      }
-      double x[24], xh[24], v[24], bh[24];
-      for (int a = 0; a < kNpe; ++a) {
-        const int32_t nd = b.conn[e * kNpe + a];
-        for (int i = 0; i < 3; ++i) {
-          x[i * 8 + a] = b.nodes.x[3 * nd + i];
-          v[i * 8 + a] = b.nodes.v[3 * nd + i];
-          xh[i * 8 + a] = x[i * 8 + a] - 0.5 * dt * v[i * 8 + a];
-        }
-      }
-      const double vh = volume_gradient(xh, bh);
-      const double vn = volume_gradient(x, gs + kScB);
-      if (!(vh > 0.0) || !(vn > 0.0)) {
-        b.bad_index = e;
-        return Status::inverted;
-      }
-      // Velocity gradient L_ij = sum_a v_ai dN_a/dx_j on the mid-step geometry.
-      double l[3][3] = {};  // the 9 sums side by side over the nodes, each in node order
-      for (int a = 0; a < kNpe; ++a)
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j) l[i][j] += v[i * 8 + a] * bh[j * 8 + a];
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) l[i][j] /= vh;
-      de[0] = l[0][0] * dt;
-      de[1] = l[1][1] * dt;
-      de[2] = l[2][2] * dt;
-      de[3] = (l[0][1] + l[1][0]) * dt;  // engineering shear gamma = 2 D dt
-      de[4] = (l[1][2] + l[2][1]) * dt;
-      de[5] = (l[2][0] + l[0][2]) * dt;
-      gs[kScTrD] = l[0][0] + l[1][1] + l[2][2];
-      gs[kScVh] = vh;
-      gs[kScVn] = vn;
-      // Hughes-Winget rotation of the stress (Q kept in scratch for the hourglass forces).
-      hughes_winget(l, dt, sig, gs + kScRot, so);
+    // Pass 1: strain increment and rotated old stress, kLanes elements at a time. Writes
+    // scratch only, so an inverted element leaves every persistent array as it was (and the
+    // core may erode it and run the block again: *CONTROL_SOLID PSFAIL).
+    for (int32_t e0 = 0; e0 < n; e0 += kLanes) {
+      const Status ps = strain_pack<kLanes>(b, e0, std::min<int32_t>(kLanes, n - e0), alive, deps,
+                                            sig_old, geo);
+      if (ps != Status::ok) return ps;
     }
 
     // Pass 2: the whole block through the material at once.
@@ -760,6 +729,76 @@ class Hex8 final : public weft::Element {
       st[kStRelV] = st[kStV0] > 0.0 ? vn / st[kStV0] : 1.0;
 
       b.stable_dt[e] = stable_step(x, bn, vn, c, trd, l, qm_ > 0.0 ? gam : nullptr);
+    }
+    return Status::ok;
+  }
+
+  /// Pass 1 of ELFORM 1 for the m <= W elements e0 .. e0 + m - 1 side by side: the mid-step
+  /// and x^n volume gradients, the velocity gradient, the strain increment and the
+  /// Hughes-Winget rotation; a short last pack repeats its last element in the spare lanes
+  /// (computed, not written). A dead element gets de = 0 and its stress as the old one (its
+  /// lane's values are not used: it may be inverted). The first live element with a
+  /// non-positive volume, in element order, stops the pass.
+  template <int W>
+  Status strain_pack(ElementBlock& b, int32_t e0, int32_t m, const uint8_t* alive, double* deps,
+                     double* sig_old, double* geo) const {
+    using P = weft_hex8::Pack<W>;
+    const double dt = b.dt;
+    P x[24], v[24], xh[24], bh[24], bn[24], sig[6];
+    for (int l = 0; l < W; ++l) {
+      const int32_t e = e0 + std::min<int32_t>(l, m - 1);
+      const int32_t* conn = b.conn + e * kNpe;
+      for (int a = 0; a < kNpe; ++a) {
+        const double* xs = b.nodes.x + 3 * static_cast<int64_t>(conn[a]);
+        const double* vs = b.nodes.v + 3 * static_cast<int64_t>(conn[a]);
+        for (int i = 0; i < 3; ++i) {
+          x[i * 8 + a][l] = xs[i];
+          v[i * 8 + a][l] = vs[i];
+        }
+      }
+      for (int k = 0; k < 6; ++k) sig[k][l] = b.stress[6 * e + k];
+    }
+    for (int k = 0; k < 24; ++k) xh[k] = x[k] - 0.5 * dt * v[k];
+    const P vh = volume_gradient(xh, bh);
+    const P vn = volume_gradient(x, bn);
+    // Velocity gradient L_ij = sum_a v_ai dN_a/dx_j on the mid-step geometry (each sum in node
+    // order).
+    P lg[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) lg[i][j] = 0.0;
+    for (int a = 0; a < kNpe; ++a)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) lg[i][j] += v[i * 8 + a] * bh[j * 8 + a];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) lg[i][j] /= vh;
+    P rot[9], so[6];  // Hughes-Winget rotation (kept for the hourglass forces), rotated stress
+    hughes_winget(lg, dt, sig, rot, so);
+    for (int l = 0; l < m; ++l) {
+      const int32_t e = e0 + l;
+      double* de = deps + 6 * e;
+      double* soe = sig_old + 6 * e;
+      double* gs = geo + kScGeo * e;
+      if (!alive[e]) {
+        for (int k = 0; k < 6; ++k) { de[k] = 0.0; soe[k] = b.stress[6 * e + k]; }
+        gs[kScVn] = 0.0;  // no geometry this cycle (pass 3 reads it as: dead before the call)
+        continue;
+      }
+      if (!(vh[l] > 0.0) || !(vn[l] > 0.0)) {
+        b.bad_index = e;
+        return Status::inverted;
+      }
+      de[0] = lg[0][0][l] * dt;
+      de[1] = lg[1][1][l] * dt;
+      de[2] = lg[2][2][l] * dt;
+      de[3] = (lg[0][1][l] + lg[1][0][l]) * dt;  // engineering shear gamma = 2 D dt
+      de[4] = (lg[1][2][l] + lg[2][1][l]) * dt;
+      de[5] = (lg[2][0][l] + lg[0][2][l]) * dt;
+      gs[kScTrD] = lg[0][0][l] + lg[1][1][l] + lg[2][2][l];
+      gs[kScVh] = vh[l];
+      gs[kScVn] = vn[l];
+      for (int k = 0; k < 24; ++k) gs[kScB + k] = bn[k][l];
+      for (int k = 0; k < 9; ++k) gs[kScRot + k] = rot[k][l];
+      for (int k = 0; k < 6; ++k) soe[k] = so[k][l];
     }
     return Status::ok;
   }

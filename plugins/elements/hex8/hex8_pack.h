@@ -1,0 +1,86 @@
+/// hex8: a pack of W elements' values side by side (one lane per element), for kernels written
+/// once as templates over the value type (double: one element; Pack<W>: W elements).
+///
+/// Why: the constant-stress hexahedron's kernel is short sums over 8 nodes; one element at a
+/// time the compiler can only vectorise across nodes, through the node relabelings (shuffles).
+/// Across elements every operation is the same vertical one in each lane. Each operator works
+/// lane by lane with the scalar operation (no reassociation, no fused multiply-add the scalar
+/// code would not use), so a template instantiated with Pack<W> gives, in every lane, the bits
+/// the double instantiation gives for that element: the results do not depend on the pack an
+/// element falls into, on the block size or on the thread count.
+#pragma once
+
+#include <cmath>
+
+namespace weft_hex8 {
+
+template <int W>
+struct alignas(8 * W) Pack {
+  double v[W];
+
+  Pack() = default;
+  // A broadcast constant (0.0, a time step): every lane the same value.
+  Pack(double s) {  // NOLINT(google-explicit-constructor): written like a double in the kernels
+    for (int l = 0; l < W; ++l) v[l] = s;
+  }
+  double& operator[](int l) { return v[l]; }
+  double operator[](int l) const { return v[l]; }
+
+  Pack& operator+=(const Pack& o) {
+    for (int l = 0; l < W; ++l) v[l] += o.v[l];
+    return *this;
+  }
+  Pack& operator-=(const Pack& o) {
+    for (int l = 0; l < W; ++l) v[l] -= o.v[l];
+    return *this;
+  }
+  Pack& operator*=(const Pack& o) {
+    for (int l = 0; l < W; ++l) v[l] *= o.v[l];
+    return *this;
+  }
+  Pack& operator/=(const Pack& o) {
+    for (int l = 0; l < W; ++l) v[l] /= o.v[l];
+    return *this;
+  }
+};
+
+#define WEFT_HEX8_PACK_OP(OP)                                                   \
+  template <int W>                                                              \
+  inline Pack<W> operator OP(const Pack<W>& a, const Pack<W>& b) {              \
+    Pack<W> r;                                                                  \
+    for (int l = 0; l < W; ++l) r.v[l] = a.v[l] OP b.v[l];                      \
+    return r;                                                                   \
+  }                                                                             \
+  template <int W>                                                              \
+  inline Pack<W> operator OP(const Pack<W>& a, double b) {                      \
+    Pack<W> r;                                                                  \
+    for (int l = 0; l < W; ++l) r.v[l] = a.v[l] OP b;                           \
+    return r;                                                                   \
+  }                                                                             \
+  template <int W>                                                              \
+  inline Pack<W> operator OP(double a, const Pack<W>& b) {                      \
+    Pack<W> r;                                                                  \
+    for (int l = 0; l < W; ++l) r.v[l] = a OP b.v[l];                           \
+    return r;                                                                   \
+  }
+WEFT_HEX8_PACK_OP(+)
+WEFT_HEX8_PACK_OP(-)
+WEFT_HEX8_PACK_OP(*)
+WEFT_HEX8_PACK_OP(/)
+#undef WEFT_HEX8_PACK_OP
+
+template <int W>
+inline Pack<W> operator-(const Pack<W>& a) {
+  Pack<W> r;
+  for (int l = 0; l < W; ++l) r.v[l] = -a.v[l];
+  return r;
+}
+
+/// Lane l of a value: the value itself for a double, its lane for a pack.
+inline double lane(double x, int) { return x; }
+template <int W>
+inline double lane(const Pack<W>& x, int l) {
+  return x.v[l];
+}
+
+}  // namespace weft_hex8
