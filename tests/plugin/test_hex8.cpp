@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <random>
 #include <memory>
 #include <string>
 #include <utility>
@@ -1476,6 +1477,139 @@ TEST(Hex8, elform2_column_impact_large_strain_matches_elform1_without_hourglass_
   EXPECT_NEAR(r2.ep_max, r1.ep_max, 0.1 * r1.ep_max);
   EXPECT_NEAR(r2.energy_ratio, 1.0, 0.01);
   EXPECT_NEAR(r1.energy_ratio, 1.0, 0.01);
+}
+
+}  // namespace
+
+namespace {
+
+// ELFORM 1 runs its kernel over packs of elements side by side (plugins/elements/hex8/
+// hex8_pack.h), lane by lane the operations of one element. What can go wrong is the packing:
+// a lane gathered from or scattered to the wrong element, a spare lane of a short last pack
+// written, a dead element's lane leaking into its neighbours, the pack's sums differing from
+// the one-element ones. So: 11 randomly distorted, moving, pre-stressed elements in one block
+// (not a multiple of the pack width, two of them dead) must give, element by element, the bits
+// each gives alone in a block of one (where it sits in lane 0 of a pack of copies), whichever
+// block position it has; and at rest the cycle's stable step must be the bits of init()'s,
+// which runs the one-element instantiation of the same templates.
+std::vector<double> distorted_hex(std::mt19937& rng, double shift) {
+  std::uniform_real_distribution<double> u(-0.22, 0.22);
+  std::vector<double> x = box(1.0 + 0.5 * u(rng), 1.0 + 0.5 * u(rng), 0.4 + u(rng));
+  const auto r = rotation({u(rng) + 0.3, u(rng) - 0.2, 1.0}, 4.0 * u(rng));
+  for (int a = 0; a < 8; ++a) {
+    double p[3];
+    for (int i = 0; i < 3; ++i) p[i] = x[3 * a + i] + u(rng);
+    for (int i = 0; i < 3; ++i)
+      x[3 * a + i] = r[3 * i] * p[0] + r[3 * i + 1] * p[1] + r[3 * i + 2] * p[2] + shift;
+  }
+  return x;
+}
+
+struct PackCase {
+  std::vector<double> x;                    // 8 nodes per element, own nodes
+  std::vector<double> v;
+  std::vector<double> sig0;
+};
+
+PackCase pack_case(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  PackCase c;
+  for (int e = 0; e < n; ++e) {
+    const auto xe = distorted_hex(rng, 3.0 * e);
+    c.x.insert(c.x.end(), xe.begin(), xe.end());
+    for (int k = 0; k < 24; ++k) c.v.push_back(2.0e3 * u(rng));
+    for (int k = 0; k < 6; ++k) c.sig0.push_back(5.0 * u(rng));
+  }
+  return c;
+}
+
+// Runs elements idx of the case (in that order) as one block for `cycles` cycles; returns, per
+// element of idx, everything the kernel writes (forces, stress, element state, step, energies).
+std::vector<std::vector<double>> run_block(const weft::ElementConfig& cfg, const PackCase& pc,
+                                           const std::vector<int>& idx,
+                                           const std::vector<int>& dead, int cycles,
+                                           bool moving, std::vector<double>* init_dt = nullptr,
+                                           std::vector<double>* cycle_dt = nullptr) {
+  std::vector<double> nodes;
+  std::vector<int32_t> conn;
+  std::vector<double> sig0;
+  for (size_t k = 0; k < idx.size(); ++k) {
+    const int e = idx[k];
+    nodes.insert(nodes.end(), pc.x.begin() + 24 * e, pc.x.begin() + 24 * e + 24);
+    for (int a = 0; a < 8; ++a) conn.push_back(static_cast<int32_t>(8 * k + a));
+    sig0.insert(sig0.end(), pc.sig0.begin() + 6 * e, pc.sig0.begin() + 6 * e + 6);
+  }
+  Group g(lead(), cfg, nodes, conn);
+  EXPECT_EQ(g.init(sig0.data()), weft::Status::ok);
+  if (init_dt) *init_dt = g.sdt;
+  for (size_t k = 0; k < idx.size(); ++k)
+    if (std::find(dead.begin(), dead.end(), idx[k]) != dead.end()) g.alive[k] = 0;
+  if (moving)
+    for (size_t k = 0; k < idx.size(); ++k)
+      for (int j = 0; j < 24; ++j) g.v[24 * k + j] = pc.v[24 * idx[k] + j];
+  const double dt = 2.0e-7;
+  for (int c = 0; c < cycles; ++c) {
+    EXPECT_EQ(g.cycle(moving ? dt : 0.0), weft::Status::ok);
+    if (cycle_dt && c == 0) *cycle_dt = g.sdt;
+    for (size_t i = 0; i < g.x.size(); ++i) g.x[i] += dt * g.v[i];
+  }
+  std::vector<std::vector<double>> out(idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) {
+    auto& o = out[k];
+    o.insert(o.end(), g.force.begin() + 24 * k, g.force.begin() + 24 * k + 24);
+    o.insert(o.end(), g.stress.begin() + 6 * k, g.stress.begin() + 6 * k + 6);
+    o.insert(o.end(), g.estate.begin() + g.tr.state_size * k,
+             g.estate.begin() + g.tr.state_size * (k + 1));
+    o.push_back(g.sdt[k]);
+    o.push_back(g.ie[k]);
+    o.push_back(g.he[k]);
+  }
+  return out;
+}
+
+TEST(Hex8, pack_kernel_gives_each_element_its_own_bits_in_any_block_position) {
+  const int n = 11;  // two packs of 4 and a short one of 3
+  const PackCase pc = pack_case(n, 20261221u);
+  SolidTestElastic m0(kRho, kE, kNu);
+  std::vector<int> order(n), reversed(n);
+  for (int e = 0; e < n; ++e) order[e] = e, reversed[e] = n - 1 - e;
+  const std::vector<int> dead = {5, 9};
+  for (const double ihq : {1.0, 4.0, 6.0}) {
+    SCOPED_TRACE("IHQ " + std::to_string(ihq));
+    const auto cfg = make_config(m0.info(), {{"IHQ", ihq}, {"QM", 0.1}});
+    const auto block = run_block(cfg, pc, order, dead, 3, true);
+    const auto back = run_block(cfg, pc, reversed, dead, 3, true);
+    int compared = 0;
+    for (int e = 0; e < n; ++e) {
+      SCOPED_TRACE("element " + std::to_string(e));
+      const bool is_dead = std::find(dead.begin(), dead.end(), e) != dead.end();
+      const auto alone = run_block(cfg, pc, {e}, is_dead ? std::vector<int>{e} : std::vector<int>{},
+                                   3, true)[0];
+      ASSERT_EQ(block[e].size(), alone.size());
+      for (size_t k = 0; k < alone.size(); ++k) {
+        // Bitwise (NaN would fail both): the same operations on the same inputs.
+        EXPECT_EQ(block[e][k], alone[k]) << "entry " << k;
+        EXPECT_EQ(back[n - 1 - e][k], alone[k]) << "entry " << k << " (reversed block)";
+        ++compared;
+      }
+      if (is_dead) {
+        for (int k = 0; k < 24; ++k) EXPECT_EQ(block[e][k], 0.0);
+        EXPECT_TRUE(std::isinf(block[e][30 + 16]));  // stable step of a dead element
+      } else {
+        // A live element that moves has forces and a finite positive step.
+        EXPECT_GT(max_abs(block[e].data(), 24), 0.0);
+        EXPECT_GT(block[e][30 + 16], 0.0);
+        EXPECT_TRUE(std::isfinite(block[e][30 + 16]));
+      }
+    }
+    EXPECT_EQ(compared, n * static_cast<int>(block[0].size()));
+    // At rest (no velocity, dt 0: tr D = 0) the first cycle's step is init()'s to the bit.
+    std::vector<double> dt_init, dt_cycle;
+    run_block(cfg, pc, order, {}, 1, false, &dt_init, &dt_cycle);
+    ASSERT_EQ(dt_init.size(), static_cast<size_t>(n));
+    for (int e = 0; e < n; ++e) EXPECT_EQ(dt_cycle[e], dt_init[e]) << "element " << e;
+  }
 }
 
 }  // namespace

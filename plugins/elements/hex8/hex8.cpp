@@ -276,24 +276,6 @@ inline T volume_gradient(const T* x, T* b) {
   return v3 / 3.0;
 }
 
-inline double max_face_area(const double* x) {
-  // One square root for the six faces: sqrt is monotone and correctly rounded, so the root of
-  // the largest square is the largest root, to the bit.
-  double amax2 = 0.0;
-  for (const auto& f : kFaces) {
-    double d1[3], d2[3];
-    for (int i = 0; i < 3; ++i) {
-      d1[i] = x[i * 8 + f[2]] - x[i * 8 + f[0]];
-      d2[i] = x[i * 8 + f[3]] - x[i * 8 + f[1]];
-    }
-    const double cx = d1[1] * d2[2] - d1[2] * d2[1];
-    const double cy = d1[2] * d2[0] - d1[0] * d2[2];
-    const double cz = d1[0] * d2[1] - d1[1] * d2[0];
-    amax2 = std::max(amax2, cx * cx + cy * cy + cz * cz);
-  }
-  return 0.5 * std::sqrt(amax2);
-}
-
 /// Largest eigenvalue of a symmetric 3x3 matrix (trigonometric closed form).
 inline double sym3_max_eig(const double (&a)[3][3]) {
   const double p1 = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
@@ -325,25 +307,9 @@ inline double sym3_max_eig(const double (&a)[3][3]) {
 /// cross products; same value to round-off, a third of the stable step's cost.) If the gamma
 /// were dependent (a degenerate shape) their range would be smaller than the complement of L
 /// and this value an upper bound: a smaller, safe step.
-inline double hourglass_coupling_cos2(const double* x, const double* bn, double vn) {
-  double xc[3][8];
-  for (int i = 0; i < 3; ++i) {
-    double m = 0.0;
-    for (int a = 0; a < kNpe; ++a) m += x[i * 8 + a];
-    m /= 8.0;
-    for (int a = 0; a < kNpe; ++a) xc[i][a] = x[i * 8 + a] - m;
-  }
-  double sx[3][3], sb[3][3];
-  for (int i = 0; i < 3; ++i)
-    for (int j = i; j < 3; ++j) {
-      double dx = 0.0, db = 0.0;
-      for (int a = 0; a < kNpe; ++a) {
-        dx += xc[i][a] * xc[j][a];
-        db += bn[i * 8 + a] * bn[j * 8 + a];
-      }
-      sx[i][j] = sx[j][i] = dx;
-      sb[i][j] = sb[j][i] = db;
-    }
+// The sums X^T X, B^T B: coupling_sums() (a template, run over packs); the rest here.
+inline double hourglass_coupling_cos2(const double (&sx)[3][3], const double (&sb)[3][3],
+                                      double vn) {
   // lambda(X^T X B^T B) = lambda(L^T (B^T B) L) with X^T X = L L^T (Cholesky): a symmetric
   // matrix, whose eigenvalue is well conditioned where the product is far from normal.
   const double l00 = std::sqrt(sx[0][0]);
@@ -363,6 +329,90 @@ inline double hourglass_coupling_cos2(const double* x, const double* bn, double 
   const double lam = sym3_max_eig(m);
   if (!(lam > 0.0)) return 1.0;
   return std::clamp(1.0 - vn * vn / lam, 0.0, 1.0);
+}
+
+/// lane-wise std::max (the same comparison: a unless a < b).
+inline double vmax(double a, double b) { return std::max(a, b); }
+template <int W>
+inline weft_hex8::Pack<W> vmax(const weft_hex8::Pack<W>& a, const weft_hex8::Pack<W>& b) {
+  weft_hex8::Pack<W> r;
+  for (int l = 0; l < W; ++l) r.v[l] = std::max(a.v[l], b.v[l]);
+  return r;
+}
+
+/// The sums over the 8 nodes the stable step needs (a template: one element or a pack), the
+/// scalar rest in Hex8::stable_step_finish().
+template <class T>
+struct StepSums {
+  T amax2;        // largest squared face-diagonal cross product (4 A^2) of the six faces
+  T dots[4][4];   // gamma_m . gamma_k, k >= m (hourglass control only)
+  T b2;           // |dV/dx|^2 (IHQ 4-5 stiffness, shared with the hourglass forces)
+  T sx[3][3];     // X^T X of the centred coordinates (hourglass_coupling_cos2)
+  T sb[3][3];     // B^T B of dV/dx
+};
+
+/// Lane l of a pack's sums.
+template <class P>
+inline StepSums<double> lane_sums(const StepSums<P>& s, int l) {
+  using weft_hex8::lane;
+  StepSums<double> r;
+  r.amax2 = lane(s.amax2, l);
+  r.b2 = lane(s.b2, l);
+  for (int m = 0; m < 4; ++m)
+    for (int k = 0; k < 4; ++k) r.dots[m][k] = lane(s.dots[m][k], l);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      r.sx[i][j] = lane(s.sx[i][j], l);
+      r.sb[i][j] = lane(s.sb[i][j], l);
+    }
+  return r;
+}
+
+/// StepSums of the element(s) at x (component-major) with volume gradient bn; gam (the
+/// hourglass vectors) nullptr: no hourglass control, only amax2.
+template <class T>
+inline void step_sums(const T* x, const T* bn, const T (*gam)[8], StepSums<T>& out) {
+  // One square root for the six faces (in the finish): sqrt is monotone and correctly
+  // rounded, so the root of the largest square is the largest root, to the bit.
+  T amax2 = 0.0;
+  for (const auto& f : kFaces) {
+    T d1[3], d2[3];
+    for (int i = 0; i < 3; ++i) {
+      d1[i] = x[i * 8 + f[2]] - x[i * 8 + f[0]];
+      d2[i] = x[i * 8 + f[3]] - x[i * 8 + f[1]];
+    }
+    const T cx = d1[1] * d2[2] - d1[2] * d2[1];
+    const T cy = d1[2] * d2[0] - d1[0] * d2[2];
+    const T cz = d1[0] * d2[1] - d1[1] * d2[0];
+    amax2 = vmax(amax2, cx * cx + cy * cy + cz * cz);
+  }
+  out.amax2 = amax2;
+  if (!gam) return;
+  for (int m = 0; m < 4; ++m)
+    for (int k = 0; k < 4; ++k) out.dots[m][k] = 0.0;
+  for (int a = 0; a < kNpe; ++a)  // the 10 sums side by side, each in node order
+    for (int m = 0; m < 4; ++m)
+      for (int k = m; k < 4; ++k) out.dots[m][k] += gam[m][a] * gam[k][a];
+  T b2 = 0.0;
+  for (int k = 0; k < 24; ++k) b2 += bn[k] * bn[k];
+  out.b2 = b2;
+  T xc[3][8];
+  for (int i = 0; i < 3; ++i) {
+    T m = 0.0;
+    for (int a = 0; a < kNpe; ++a) m += x[i * 8 + a];
+    m /= 8.0;
+    for (int a = 0; a < kNpe; ++a) xc[i][a] = x[i * 8 + a] - m;
+  }
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) {
+      T dx = 0.0, db = 0.0;
+      for (int a = 0; a < kNpe; ++a) {
+        dx += xc[i][a] * xc[j][a];
+        db += bn[i * 8 + a] * bn[j * 8 + a];
+      }
+      out.sx[i][j] = out.sx[j][i] = dx;
+      out.sb[i][j] = out.sb[j][i] = db;
+    }
 }
 
 /// P-wave modulus K + 4G/3 of the material (from E, nu when K, G are not given).
@@ -401,8 +451,11 @@ inline void gather(const int32_t* conn, const double* xs, double (&x)[24]) {
 /// of the element at x (component-major) with volume gradient bn and volume vn.
 // The 12 sums Gamma_m . x_i run side by side over the nodes (each in its own node order, so
 // the values are those of one sum at a time).
-inline void hourglass_vectors(const double* x, const double* bn, double vn, double (&gam)[4][8]) {
-  double gx[4][3] = {};
+template <class T>
+inline void hourglass_vectors(const T* x, const T* bn, T vn, T (&gam)[4][8]) {
+  T gx[4][3];
+  for (int m = 0; m < 4; ++m)
+    for (int i = 0; i < 3; ++i) gx[m][i] = 0.0;
   for (int a = 0; a < kNpe; ++a)
     for (int m = 0; m < 4; ++m)
       for (int i = 0; i < 3; ++i) gx[m][i] += kGamma[m][a] * x[i * 8 + a];
@@ -648,88 +701,10 @@ class Hex8 final : public weft::Element {
       return ms;
     }
 
-    // Pass 3: forces, bulk viscosity, hourglass, energies, stable step.
-    for (int32_t e = 0; e < n; ++e) {
-      double* f = b.force + 3 * kNpe * e;
-      if (!alive[e]) {
-        // An element its material eroded in this call (pass 1 gave it a strain increment; one
-        // dead before has de = 0): its force of the last cycle moved the nodes over this step
-        // (the kinetic energy has that work), so its internal energy gets the step's work of
-        // that stress and bulk viscosity ending at zero, the trapezoid to the force it no
-        // longer applies. Without it the energy balance lost that half step (-2.1 % on the
-        // pressure-eroded column of tests/verification/test_loads.cpp).
-        // Its hourglass forces of the last cycle did work over the step too: the trapezoid of
-        // the stored resistance to zero goes to its hourglass energy (hourglass_last_half()).
-        const double* de = deps + 6 * e;
-        const double* so = sig_old + 6 * e;
-        const double* gs = geo + kScGeo * e;
-        if (gs[kScVn] > 0.0) {  // alive in pass 1: eroded by this call's material update
-          double w = 0.0;
-          for (int k = 0; k < 6; ++k) w += 0.5 * so[k] * de[k];
-          double* st = b.elem_state + kStateSize * e;
-          b.internal_energy[e] += (w - 0.5 * st[kStQ] * gs[kScTrD] * dt) * gs[kScVh];
-          st[kStQ] = 0.0;
-          if (qm_ > 0.0) hourglass_last_half(b, e, gs + kScB, gs[kScVn], gs + kScRot, st + kStHg);
-        }
-        for (int k = 0; k < 3 * kNpe; ++k) f[k] = 0.0;
-        b.stable_dt[e] = std::numeric_limits<double>::infinity();
-        continue;
-      }
-      const double* gs = geo + kScGeo * e;
-      const double* bn = gs + kScB;
-      const double vn = gs[kScVn], vh = gs[kScVh], trd = gs[kScTrD];
-      const double mscale = b.mass_scale ? b.mass_scale[e] : 1.0;
-      double c = snd[e];
-      if (!(c > 0.0) || !std::isfinite(c)) c = c0_;
-      // A density multiplier m scales rho to m*rho and c to c/sqrt(m) for the viscous terms;
-      // the stable step is written unscaled (the core applies sqrt(m)).
-      const double rho_s = rho_ * mscale;
-      const double c_s = c / std::sqrt(mscale);
-
-      // Bulk viscosity, compression only (LS-DYNA theory manual: q = rho l (Q1^2 l eps_kk^2 -
-      // Q2 c eps_kk), l = V^(1/3)).
-      const double l = std::cbrt(vn);  // also the viscous length of stable_step()
-      const double qb = trd < 0.0 ? rho_s * l * (q1_ * q1_ * l * trd * trd - q2_ * c_s * trd) : 0.0;
-
-      const double* s = b.stress + 6 * e;
-      const double sxx = s[0] - qb, syy = s[1] - qb, szz = s[2] - qb;
-      const double sxy = s[3], syz = s[4], szx = s[5];
-      for (int a = 0; a < kNpe; ++a) {
-        const double bx = bn[a], by = bn[8 + a], bz = bn[16 + a];
-        f[3 * a + 0] = sxx * bx + sxy * by + szx * bz;
-        f[3 * a + 1] = sxy * bx + syy * by + syz * bz;
-        f[3 * a + 2] = szx * bx + syz * by + szz * bz;
-      }
-
-      // Internal energy: trapezoidal stress work on the mid-step volume, plus the bulk
-      // viscosity work (LS-DYNA counts it as internal energy).
-      const double* de = deps + 6 * e;
-      const double* so = sig_old + 6 * e;
-      double w = 0.0;
-      for (int k = 0; k < 6; ++k) w += 0.5 * (so[k] + s[k]) * de[k];
-      // The viscous pressure's work is booked trapezoidally over the step, (q_old + q_new)/2,
-      // like the stress work: q^n acts over (x^{n+1} - x^{n-1})/2 in the central-difference
-      // energy balance, and booking q^n against the old rate alone overstates the dissipation
-      // of high-frequency content by several percent near the stability limit.
-      double* st = b.elem_state + kStateSize * e;
-      b.internal_energy[e] += (w - 0.5 * (st[kStQ] + qb) * trd * dt) * vh;
-      st[kStQ] = qb;
-
-      // x^n, and the hourglass vectors at x^n for both the hourglass forces and the step (one
-      // gather and one gamma computation where each used to make its own).
-      double x[24];
-      gather(b.conn + e * kNpe, b.nodes.x, x);
-      double gam[4][8];
-      if (qm_ > 0.0) {
-        hourglass_vectors(x, bn, vn, gam);
-        hourglass(b, e, bn, vn, rho_s, c_s, gs + kScRot, st + kStHg, f, gam);
-      }
-
-      st[kStV] = vn;
-      st[kStRelV] = st[kStV0] > 0.0 ? vn / st[kStV0] : 1.0;
-
-      b.stable_dt[e] = stable_step(x, bn, vn, c, trd, l, qm_ > 0.0 ? gam : nullptr);
-    }
+    // Pass 3: forces, bulk viscosity, hourglass, energies, stable step, kLanes elements at a
+    // time.
+    for (int32_t e0 = 0; e0 < n; e0 += kLanes)
+      force_pack<kLanes>(b, e0, std::min<int32_t>(kLanes, n - e0), alive, deps, sig_old, snd, geo);
     return Status::ok;
   }
 
@@ -740,7 +715,7 @@ class Hex8 final : public weft::Element {
   /// lane's values are not used: it may be inverted). The first live element with a
   /// non-positive volume, in element order, stops the pass.
   template <int W>
-  Status strain_pack(ElementBlock& b, int32_t e0, int32_t m, const uint8_t* alive, double* deps,
+  [[gnu::flatten]] Status strain_pack(ElementBlock& b, int32_t e0, int32_t m, const uint8_t* alive, double* deps,
                      double* sig_old, double* geo) const {
     using P = weft_hex8::Pack<W>;
     const double dt = b.dt;
@@ -803,6 +778,150 @@ class Hex8 final : public weft::Element {
     return Status::ok;
   }
 
+  /// Pass 3 of ELFORM 1 for the m <= W elements e0 .. e0 + m - 1: the sums over the nodes
+  /// (hourglass vectors and velocities, the stable step's sums, the hourglass nodal forces)
+  /// side by side in a pack, the per-element rest (bulk viscosity, stress forces, energies,
+  /// hourglass resistance, the stable step's finish) one lane at a time, each in the order of
+  /// one element at a time. Spare and dead lanes are computed and not used.
+  template <int W>
+  [[gnu::flatten]] void force_pack(ElementBlock& b, int32_t e0, int32_t m, const uint8_t* alive,
+                  const double* deps, const double* sig_old, const double* snd,
+                  const double* geo) const {
+    using P = weft_hex8::Pack<W>;
+    const double dt = b.dt;
+    const bool hg = qm_ > 0.0;
+    P x[24], v[24], bn[24], vn;
+    for (int l = 0; l < W; ++l) {
+      const int32_t e = e0 + std::min<int32_t>(l, m - 1);
+      const int32_t* conn = b.conn + e * kNpe;
+      for (int a = 0; a < kNpe; ++a) {
+        const double* xs = b.nodes.x + 3 * static_cast<int64_t>(conn[a]);
+        const double* vs = b.nodes.v + 3 * static_cast<int64_t>(conn[a]);
+        for (int i = 0; i < 3; ++i) {
+          x[i * 8 + a][l] = xs[i];
+          v[i * 8 + a][l] = vs[i];
+        }
+      }
+      const double* gs = geo + kScGeo * e;
+      for (int k = 0; k < 24; ++k) bn[k][l] = gs[kScB + k];
+      vn[l] = gs[kScVn];
+    }
+    // x^n's hourglass vectors serve both the hourglass forces and the step.
+    P gam[4][8], qdot[3][4];
+    StepSums<P> sums;
+    if (hg) {
+      hourglass_vectors(x, bn, vn, gam);
+      hourglass_rates(v, gam, qdot);
+      step_sums(x, bn, gam, sums);
+    } else {
+      step_sums<P>(x, bn, nullptr, sums);
+    }
+    P res[3][4];  // each live lane's hourglass resistance (zero elsewhere)
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 4; ++k) res[i][k] = 0.0;
+    double ehg[W] = {};
+    for (int l = 0; l < m; ++l) {
+      const int32_t e = e0 + l;
+      double* f = b.force + 3 * kNpe * e;
+      const double* gs = geo + kScGeo * e;
+      if (!alive[e]) {
+        // An element its material eroded in this call (pass 1 gave it a strain increment; one
+        // dead before has de = 0): its force of the last cycle moved the nodes over this step
+        // (the kinetic energy has that work), so its internal energy gets the step's work of
+        // that stress and bulk viscosity ending at zero, the trapezoid to the force it no
+        // longer applies. Without it the energy balance lost that half step (-2.1 % on the
+        // pressure-eroded column of tests/verification/test_loads.cpp).
+        // Its hourglass forces of the last cycle did work over the step too: the trapezoid of
+        // the stored resistance to zero goes to its hourglass energy (hourglass_last_half()).
+        const double* de = deps + 6 * e;
+        const double* so = sig_old + 6 * e;
+        if (gs[kScVn] > 0.0) {  // alive in pass 1: eroded by this call's material update
+          double w = 0.0;
+          for (int k = 0; k < 6; ++k) w += 0.5 * so[k] * de[k];
+          double* st = b.elem_state + kStateSize * e;
+          b.internal_energy[e] += (w - 0.5 * st[kStQ] * gs[kScTrD] * dt) * gs[kScVh];
+          st[kStQ] = 0.0;
+          if (hg) hourglass_last_half(b, e, gs + kScB, gs[kScVn], gs + kScRot, st + kStHg);
+        }
+        for (int k = 0; k < 3 * kNpe; ++k) f[k] = 0.0;
+        b.stable_dt[e] = std::numeric_limits<double>::infinity();
+        continue;
+      }
+      const double* bne = gs + kScB;
+      const double vne = gs[kScVn], vh = gs[kScVh], trd = gs[kScTrD];
+      const double mscale = b.mass_scale ? b.mass_scale[e] : 1.0;
+      double c = snd[e];
+      if (!(c > 0.0) || !std::isfinite(c)) c = c0_;
+      // A density multiplier m scales rho to m*rho and c to c/sqrt(m) for the viscous terms;
+      // the stable step is written unscaled (the core applies sqrt(m)).
+      const double rho_s = rho_ * mscale;
+      const double c_s = c / std::sqrt(mscale);
+
+      // Bulk viscosity, compression only (LS-DYNA theory manual: q = rho l (Q1^2 l eps_kk^2 -
+      // Q2 c eps_kk), l = V^(1/3)).
+      const double lv = std::cbrt(vne);  // also the viscous length of stable_step_finish()
+      const double qb =
+          trd < 0.0 ? rho_s * lv * (q1_ * q1_ * lv * trd * trd - q2_ * c_s * trd) : 0.0;
+
+      const double* s = b.stress + 6 * e;
+      const double sxx = s[0] - qb, syy = s[1] - qb, szz = s[2] - qb;
+      const double sxy = s[3], syz = s[4], szx = s[5];
+      for (int a = 0; a < kNpe; ++a) {
+        const double bx = bne[a], by = bne[8 + a], bz = bne[16 + a];
+        f[3 * a + 0] = sxx * bx + sxy * by + szx * bz;
+        f[3 * a + 1] = sxy * bx + syy * by + syz * bz;
+        f[3 * a + 2] = szx * bx + syz * by + szz * bz;
+      }
+
+      // Internal energy: trapezoidal stress work on the mid-step volume, plus the bulk
+      // viscosity work (LS-DYNA counts it as internal energy).
+      const double* de = deps + 6 * e;
+      const double* so = sig_old + 6 * e;
+      double w = 0.0;
+      for (int k = 0; k < 6; ++k) w += 0.5 * (so[k] + s[k]) * de[k];
+      // The viscous pressure's work is booked trapezoidally over the step, (q_old + q_new)/2,
+      // like the stress work: q^n acts over (x^{n+1} - x^{n-1})/2 in the central-difference
+      // energy balance, and booking q^n against the old rate alone overstates the dissipation
+      // of high-frequency content by several percent near the stability limit.
+      double* st = b.elem_state + kStateSize * e;
+      b.internal_energy[e] += (w - 0.5 * (st[kStQ] + qb) * trd * dt) * vh;
+      st[kStQ] = qb;
+
+      const StepSums<double> ls = lane_sums(sums, l);
+      if (hg) {
+        double qd[3][4], rs[3][4];
+        for (int i = 0; i < 3; ++i)
+          for (int k = 0; k < 4; ++k) qd[i][k] = qdot[i][k][l];
+        ehg[l] = hourglass_resistance(bne, vne, rho_s, c_s, ls.b2, gs + kScRot, st + kStHg, dt,
+                                      qd, rs);
+        for (int i = 0; i < 3; ++i)
+          for (int k = 0; k < 4; ++k) res[i][k][l] = rs[i][k];
+      }
+
+      st[kStV] = vne;
+      st[kStRelV] = st[kStV0] > 0.0 ? vne / st[kStV0] : 1.0;
+
+      b.stable_dt[e] = stable_step_finish(ls, bne, vne, c, trd, lv);
+    }
+    if (!hg) return;
+    // Hourglass nodal forces res . gamma: the 24 sums over the modes side by side, each in
+    // mode order.
+    P fh[kNpe][3];
+    for (int a = 0; a < kNpe; ++a)
+      for (int i = 0; i < 3; ++i) fh[a][i] = 0.0;
+    for (int k = 0; k < 4; ++k)
+      for (int a = 0; a < kNpe; ++a)
+        for (int i = 0; i < 3; ++i) fh[a][i] += res[i][k] * gam[k][a];
+    for (int l = 0; l < m; ++l) {
+      const int32_t e = e0 + l;
+      if (!alive[e]) continue;
+      double* f = b.force + 3 * kNpe * e;
+      for (int a = 0; a < kNpe; ++a)
+        for (int i = 0; i < 3; ++i) f[3 * a + i] += fh[a][i][l];
+      b.hourglass_energy[e] += ehg[l];
+    }
+  }
+
   void global_stress(const ElementBlock& b, double* out) const override {
     for (int32_t k = 0; k < 6 * b.n; ++k) out[k] = b.stress[k];
   }
@@ -812,23 +931,27 @@ class Hex8 final : public weft::Element {
   }
 
  private:
-  /// Flanagan-Belytschko hourglass forces of element e, added to f. gamma_a = Gamma_a -
-  /// (Gamma . x_i) dN_a/dx_i is orthogonal to every linear velocity field, so rigid motion and
-  /// uniform strain produce no hourglass force on any element shape (FB81 eq. 65).
-  // x: coordinates at x^n (component-major), gam: hourglass_vectors() of x.
-  void hourglass(ElementBlock& b, int32_t e, const double* bn, double vn, double rho_s,
-                 double c_s, const double* rot, double* hgq, double* f,
-                 const double (&gam)[4][8]) const {
-    double v[24];
-    for (int a = 0; a < kNpe; ++a) {
-      const int32_t nd = b.conn[e * kNpe + a];
-      for (int i = 0; i < 3; ++i) v[i * 8 + a] = b.nodes.v[3 * nd + i];
-    }
-    double qdot[3][4] = {};  // hourglass velocities q_i,mode = sum_a v_ai gamma_mode,a
-    for (int a = 0; a < kNpe; ++a)  // the 12 sums side by side, each in node order
+  /// Flanagan-Belytschko hourglass velocities q_i,mode = sum_a v_ai gamma_mode,a of the
+  /// element(s) with velocities v (component-major) and hourglass vectors gam (the 12 sums side
+  /// by side, each in node order). gamma_a = Gamma_a - (Gamma . x_i) dN_a/dx_i is orthogonal
+  /// to every linear velocity field, so rigid motion and uniform strain produce no hourglass
+  /// force on any element shape (FB81 eq. 65).
+  template <class T>
+  static void hourglass_rates(const T* v, const T (&gam)[4][8], T (&qdot)[3][4]) {
+    for (int i = 0; i < 3; ++i)
+      for (int m = 0; m < 4; ++m) qdot[i][m] = 0.0;
+    for (int a = 0; a < kNpe; ++a)
       for (int i = 0; i < 3; ++i)
         for (int m = 0; m < 4; ++m) qdot[i][m] += v[i * 8 + a] * gam[m][a];
-    double res[3][4];  // generalized hourglass resistance per direction and mode
+  }
+
+  /// Generalized hourglass resistance res (per direction and mode) of one element from its
+  /// hourglass velocities qdot; updates the stored resistance hgq, returns the step's
+  /// hourglass work. b2 = |dV/dx|^2 (StepSums::b2). The nodal forces are res . gamma
+  /// (force_pack()).
+  double hourglass_resistance(const double* bn, double vn, double rho_s, double c_s, double b2,
+                              const double* rot, double* hgq, double dt,
+                              const double (&qdot)[3][4], double (&res)[3][4]) const {
     double ehg = 0.0;
     if (!stiffness_hg_) {
       // Viscous: a_h = QM rho c V^(2/3) / 4 (LS-DYNA theory manual, hourglass type 1 scale).
@@ -838,16 +961,14 @@ class Hex8 final : public weft::Element {
       for (int i = 0; i < 3; ++i)
         for (int m = 0; m < 4; ++m) {
           res[i][m] = ah * qdot[i][m];
-          ehg += 0.5 * (hgq[i * 4 + m] + res[i][m]) * qdot[i][m] * b.dt;
+          ehg += 0.5 * (hgq[i * 4 + m] + res[i][m]) * qdot[i][m] * dt;
           hgq[i * 4 + m] = res[i][m];
         }
     } else if (ihq_ == 6) {
-      assumed_strain_increment(bn, vn, qdot, b.dt, rot, hgq, res, ehg);
+      assumed_strain_increment(bn, vn, qdot, dt, rot, hgq, res, ehg);
     } else {
       // Stiffness (FB81 eq. 77-78 form): dQ = k qdot dt, k = QM (K + 4G/3) V (dN/dx)^2 / 8,
       // accumulated in the global frame and turned with the element (Hughes-Winget Q).
-      double b2 = 0.0;
-      for (int k = 0; k < 24; ++k) b2 += bn[k] * bn[k];
       const double kh = qm_ * pmod_ * b2 / (8.0 * vn);
       for (int m = 0; m < 4; ++m) {
         double old[3];
@@ -855,20 +976,14 @@ class Hex8 final : public weft::Element {
           old[i] = rot[3 * i + 0] * hgq[0 * 4 + m] + rot[3 * i + 1] * hgq[1 * 4 + m] +
                    rot[3 * i + 2] * hgq[2 * 4 + m];
         for (int i = 0; i < 3; ++i) {
-          res[i][m] = old[i] + kh * qdot[i][m] * b.dt;
+          res[i][m] = old[i] + kh * qdot[i][m] * dt;
           // Trapezoidal work: exact for a linear spring over the step.
-          ehg += 0.5 * (old[i] + res[i][m]) * qdot[i][m] * b.dt;
+          ehg += 0.5 * (old[i] + res[i][m]) * qdot[i][m] * dt;
           hgq[i * 4 + m] = res[i][m];
         }
       }
     }
-    double fh[kNpe][3] = {};  // the 24 sums over the modes side by side, each in mode order
-    for (int m = 0; m < 4; ++m)
-      for (int a = 0; a < kNpe; ++a)
-        for (int i = 0; i < 3; ++i) fh[a][i] += res[i][m] * gam[m][a];
-    for (int a = 0; a < kNpe; ++a)
-      for (int i = 0; i < 3; ++i) f[3 * a + i] += fh[a][i];
-    b.hourglass_energy[e] += ehg;
+    return ehg;
   }
 
   /// The hourglass work of element e's last step when its material erodes it: the resistance
@@ -1208,14 +1323,26 @@ class Hex8 final : public weft::Element {
   /// Element stable step (no TSSFAC; unscaled density, the core applies sqrt(mass scale)) of the
   /// constant-stress element at x (component-major) with dV/dx = bn, volume vn, sound speed c and
   /// volumetric rate trd.
+  double stable_step(const double* x, const double* bn, double vn, double c, double trd) const {
+    StepSums<double> sums;
+    if (!sr_ && qm_ > 0.0) {
+      double gam[4][8];
+      hourglass_vectors(x, bn, vn, gam);
+      step_sums(x, bn, gam, sums);
+    } else {
+      step_sums<double>(x, bn, nullptr, sums);
+    }
+    return stable_step_finish(sums, bn, vn, c, trd, -1.0);
+  }
+
+  /// The stable step from the element's StepSums (the pack kernel computes those for a pack).
   // lvis: cbrt(vn) where the caller has it (< 0: computed here).
-  // gam_in: hourglass_vectors() of x where the caller has them (nullptr: computed here).
-  double stable_step(const double* x, const double* bn, double vn, double c, double trd,
-                     double lvis = -1.0, const double (*gam_in)[8] = nullptr) const {
+  double stable_step_finish(const StepSums<double>& sums, const double* bn, double vn, double c,
+                            double trd, double lvis) const {
     if (!(c > 0.0) || !(vn > 0.0)) return std::numeric_limits<double>::infinity();
     // Stiffness of the constant-stress part: the 1-D wave across the thinnest cell,
     // omega^2 = (2c / L)^2, L = V / A_max, exact for a mesh of equal parallelepipeds.
-    const double amax = max_face_area(x);
+    const double amax = 0.5 * std::sqrt(sums.amax2);
     const double w1 = 4.0 * c * c * amax * amax / (vn * vn);
     // Damping ratio of that mode from the bulk viscosity q = rho l (Q1^2 l tr(D)^2 - Q2 c
     // tr(D)), l = V^(1/3), linearised: xi = (l / L) (Q2 + 2 Q1^2 l |tr D| / c) in compression.
@@ -1253,16 +1380,10 @@ class Hex8 final : public weft::Element {
     // (a + h)/2 + sqrt((a - h)^2/4 + a h cos^2), cos the largest principal cosine between them.
     double wh = 0.0, ch = 0.0, cos2 = 0.0;
     if (!sr_ && qm_ > 0.0) {
-      double gam_own[4][8];
-      if (!gam_in) hourglass_vectors(x, bn, vn, gam_own);
-      const double (*gam)[8] = gam_in ? gam_in : gam_own;
       double gram = 0.0;  // max row sum of |gamma_m . gamma_n| >= lambda_max of the Gram matrix
-      double dots[4][4] = {};  // symmetric: gamma_m . gamma_k and gamma_k . gamma_m are the same sum
-      for (int a = 0; a < kNpe; ++a)  // the 10 sums side by side, each in node order
-        for (int m = 0; m < 4; ++m)
-          for (int k = m; k < 4; ++k) dots[m][k] += gam[m][a] * gam[k][a];
+      double dots[4][4];  // symmetric: gamma_m . gamma_k and gamma_k . gamma_m are the same sum
       for (int m = 0; m < 4; ++m)
-        for (int k = m; k < 4; ++k) dots[m][k] = dots[k][m] = std::fabs(dots[m][k]);
+        for (int k = m; k < 4; ++k) dots[m][k] = dots[k][m] = std::fabs(sums.dots[m][k]);
       for (int m = 0; m < 4; ++m) {
         double row = 0.0;
         for (int k = 0; k < 4; ++k) row += dots[m][k];
@@ -1303,16 +1424,14 @@ class Hex8 final : public weft::Element {
           kap = std::max(kap, vn / 9.0 * young_ * gsum);
           kmax = qm_ / 64.0 * kap * gram;
         } else {
-          double b2 = 0.0;
-          for (int k = 0; k < 24; ++k) b2 += bn[k] * bn[k];
-          kmax = qm_ * pmod_ * b2 / (8.0 * vn) * gram;
+          kmax = qm_ * pmod_ * sums.b2 / (8.0 * vn) * gram;
         }
         wh = kmax / mnode;
       } else {
         const double ah = qm_ * rho_ * c * std::cbrt(vn * vn) / 4.0;
         ch = 2.0 * ah * gram / mnode;
       }
-      cos2 = hourglass_coupling_cos2(x, bn, vn);
+      cos2 = hourglass_coupling_cos2(sums.sx, sums.sb, vn);
     }
     auto combo = [cos2](double a, double h) {
       return 0.5 * (a + h) + std::sqrt(0.25 * (a - h) * (a - h) + a * h * cos2);

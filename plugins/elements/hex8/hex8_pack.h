@@ -12,6 +12,10 @@
 
 #include <cmath>
 
+// The operators must inline into the kernels: called, each returns its pack through memory
+// and nothing vectorises across them (measured: 22 % of the Taylor run in the operators).
+#define WEFT_HEX8_INLINE inline __attribute__((always_inline))
+
 namespace weft_hex8 {
 
 template <int W>
@@ -20,25 +24,25 @@ struct alignas(8 * W) Pack {
 
   Pack() = default;
   // A broadcast constant (0.0, a time step): every lane the same value.
-  Pack(double s) {  // NOLINT(google-explicit-constructor): written like a double in the kernels
+  WEFT_HEX8_INLINE Pack(double s) {  // NOLINT(google-explicit-constructor): written like a double in the kernels
     for (int l = 0; l < W; ++l) v[l] = s;
   }
-  double& operator[](int l) { return v[l]; }
-  double operator[](int l) const { return v[l]; }
+  WEFT_HEX8_INLINE double& operator[](int l) { return v[l]; }
+  WEFT_HEX8_INLINE double operator[](int l) const { return v[l]; }
 
-  Pack& operator+=(const Pack& o) {
+  WEFT_HEX8_INLINE Pack& operator+=(const Pack& o) {
     for (int l = 0; l < W; ++l) v[l] += o.v[l];
     return *this;
   }
-  Pack& operator-=(const Pack& o) {
+  WEFT_HEX8_INLINE Pack& operator-=(const Pack& o) {
     for (int l = 0; l < W; ++l) v[l] -= o.v[l];
     return *this;
   }
-  Pack& operator*=(const Pack& o) {
+  WEFT_HEX8_INLINE Pack& operator*=(const Pack& o) {
     for (int l = 0; l < W; ++l) v[l] *= o.v[l];
     return *this;
   }
-  Pack& operator/=(const Pack& o) {
+  WEFT_HEX8_INLINE Pack& operator/=(const Pack& o) {
     for (int l = 0; l < W; ++l) v[l] /= o.v[l];
     return *this;
   }
@@ -46,19 +50,19 @@ struct alignas(8 * W) Pack {
 
 #define WEFT_HEX8_PACK_OP(OP)                                                   \
   template <int W>                                                              \
-  inline Pack<W> operator OP(const Pack<W>& a, const Pack<W>& b) {              \
+  WEFT_HEX8_INLINE Pack<W> operator OP(const Pack<W>& a, const Pack<W>& b) {              \
     Pack<W> r;                                                                  \
     for (int l = 0; l < W; ++l) r.v[l] = a.v[l] OP b.v[l];                      \
     return r;                                                                   \
   }                                                                             \
   template <int W>                                                              \
-  inline Pack<W> operator OP(const Pack<W>& a, double b) {                      \
+  WEFT_HEX8_INLINE Pack<W> operator OP(const Pack<W>& a, double b) {                      \
     Pack<W> r;                                                                  \
     for (int l = 0; l < W; ++l) r.v[l] = a.v[l] OP b;                           \
     return r;                                                                   \
   }                                                                             \
   template <int W>                                                              \
-  inline Pack<W> operator OP(double a, const Pack<W>& b) {                      \
+  WEFT_HEX8_INLINE Pack<W> operator OP(double a, const Pack<W>& b) {                      \
     Pack<W> r;                                                                  \
     for (int l = 0; l < W; ++l) r.v[l] = a OP b.v[l];                           \
     return r;                                                                   \
@@ -70,7 +74,7 @@ WEFT_HEX8_PACK_OP(/)
 #undef WEFT_HEX8_PACK_OP
 
 template <int W>
-inline Pack<W> operator-(const Pack<W>& a) {
+WEFT_HEX8_INLINE Pack<W> operator-(const Pack<W>& a) {
   Pack<W> r;
   for (int l = 0; l < W; ++l) r.v[l] = -a.v[l];
   return r;
