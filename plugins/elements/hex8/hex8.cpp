@@ -820,6 +820,8 @@ class Hex8 final : public weft::Element {
     for (int i = 0; i < 3; ++i)
       for (int k = 0; k < 4; ++k) res[i][k] = 0.0;
     double ehg[W] = {};
+    StepStart starts[W]{};
+    for (int l = 0; l < W; ++l) starts[l].done = true;
     for (int l = 0; l < m; ++l) {
       const int32_t e = e0 + l;
       double* f = b.force + 3 * kNpe * e;
@@ -901,8 +903,14 @@ class Hex8 final : public weft::Element {
       st[kStV] = vne;
       st[kStRelV] = st[kStV0] > 0.0 ? vne / st[kStV0] : 1.0;
 
-      b.stable_dt[e] = stable_step_finish(ls, bne, vne, c, trd, lv);
+      starts[l] = stable_step_start(ls, bne, vne, c, trd, lv);
     }
+    // The steps' Newton iterations side by side (a dead or spare lane: done, its value unused).
+    double dts[W];
+    for (int l = m; l < W; ++l) starts[l] = starts[0];
+    stable_step_newton<W>(starts, dts);
+    for (int l = 0; l < m; ++l)
+      if (alive[e0 + l]) b.stable_dt[e0 + l] = dts[l];
     if (!hg) return;
     // Hourglass nodal forces res . gamma: the 24 sums over the modes side by side, each in
     // mode order.
@@ -1339,7 +1347,25 @@ class Hex8 final : public weft::Element {
   // lvis: cbrt(vn) where the caller has it (< 0: computed here).
   double stable_step_finish(const StepSums<double>& sums, const double* bn, double vn, double c,
                             double trd, double lvis) const {
-    if (!(c > 0.0) || !(vn > 0.0)) return std::numeric_limits<double>::infinity();
+    const StepStart st = stable_step_start(sums, bn, vn, c, trd, lvis);
+    double dt;
+    stable_step_newton<1>(&st, &dt);
+    return dt;
+  }
+
+  /// Where the step's Newton iteration starts (or, done, the step itself).
+  struct StepStart {
+    double w1, wh, ca, cc, cos2, dt0, s;
+    bool done;
+    double dt;  // when done
+  };
+
+  StepStart stable_step_start(const StepSums<double>& sums, const double* bn, double vn,
+                              double c, double trd, double lvis) const {
+    StepStart out{};
+    out.done = true;
+    out.dt = std::numeric_limits<double>::infinity();
+    if (!(c > 0.0) || !(vn > 0.0)) return out;
     // Stiffness of the constant-stress part: the 1-D wave across the thinnest cell,
     // omega^2 = (2c / L)^2, L = V / A_max, exact for a mesh of equal parallelepipeds.
     const double amax = 0.5 * std::sqrt(sums.amax2);
@@ -1448,34 +1474,84 @@ class Hex8 final : public weft::Element {
     const double w1s = std::sqrt(w1);
     const double ca = 4.0 * xi * w1s, cc = ch;
     const double dt0 = 2.0 / std::sqrt(combo(w1, wh));
-    if ((ca == 0.0 && cc == 0.0) || !(dt0 > 0.0) || !std::isfinite(dt0)) return dt0;  // undamped
-    double s = 0.5 * std::sqrt(combo(w1 + ca / dt0, wh + cc / dt0));
-    bool settled = false;
-    for (int it = 0; it < 8 && !settled; ++it) {
-      const double a = w1 + ca * s, h = wh + cc * s;
-      const double r = std::sqrt(0.25 * (a - h) * (a - h) + a * h * cos2);
-      const double lam = 0.5 * (a + h) + r;
-      const double dlam = 0.5 * (ca + cc) + (r > 0.0 ? (0.25 * (a - h) * (ca - cc) +
-                                                        0.5 * cos2 * (ca * h + a * cc)) / r
-                                                     : 0.5 * std::fabs(ca - cc));
-      const double sq = std::sqrt(lam);
-      const double fs = 2.0 * s - sq, dfs = 2.0 - 0.5 * dlam / sq;
-      if (!(dfs > 0.0) || !std::isfinite(fs)) break;
-      const double ds = fs / dfs;
-      s -= ds;
-      settled = std::fabs(ds) <= 1e-15 * s;  // quadratic: the next step is round-off
+    out.dt = dt0;
+    if ((ca == 0.0 && cc == 0.0) || !(dt0 > 0.0) || !std::isfinite(dt0)) return out;  // undamped
+    out.done = false;
+    out.w1 = w1;
+    out.wh = wh;
+    out.ca = ca;
+    out.cc = cc;
+    out.cos2 = cos2;
+    out.dt0 = dt0;
+    out.s = 0.5 * std::sqrt(combo(w1 + ca / dt0, wh + cc / dt0));
+    return out;
+  }
+
+  /// The steps of W elements from their StepStart, the Newton iterations side by side (each
+  /// lane stops where its own iteration stops, so every lane has the bits of W = 1).
+  template <int W>
+  static void stable_step_newton(const StepStart* st, double* dt) {
+    using P = weft_hex8::Pack<W>;
+    P w1, wh, ca, cc, cos2, s;
+    bool active[W], settled[W];
+    for (int l = 0; l < W; ++l) {
+      const StepStart& t = st[l].done ? st[0] : st[l];  // a done lane computes a copy, unused
+      w1[l] = t.w1;
+      wh[l] = t.wh;
+      ca[l] = t.ca;
+      cc[l] = t.cc;
+      cos2[l] = t.cos2;
+      s[l] = t.s;
+      active[l] = !st[l].done;
+      settled[l] = false;
     }
-    if (!settled || !(s > 0.0)) {
-      double dt = dt0;
-      for (int it = 0; it < 60; ++it) {
-        const double dn = 2.0 / std::sqrt(combo(w1 + ca / dt, wh + cc / dt));
-        const bool done = std::fabs(dn - dt) <= 1e-14 * dt;
-        dt = dn;
-        if (done) break;
+    for (int it = 0; it < 8; ++it) {
+      bool any = false;
+      for (int l = 0; l < W; ++l) any = any || active[l];
+      if (!any) break;
+      const P a = w1 + ca * s, h = wh + cc * s;
+      const P r = weft_hex8::vsqrt(0.25 * (a - h) * (a - h) + a * h * cos2);
+      const P lam = 0.5 * (a + h) + r;
+      const P quot = (0.25 * (a - h) * (ca - cc) + 0.5 * cos2 * (ca * h + a * cc)) / r;
+      P sel;
+      for (int l = 0; l < W; ++l) sel[l] = r[l] > 0.0 ? quot[l] : 0.5 * std::fabs(ca[l] - cc[l]);
+      const P dlam = 0.5 * (ca + cc) + sel;
+      const P sq = weft_hex8::vsqrt(lam);
+      const P fs = 2.0 * s - sq, dfs = 2.0 - 0.5 * dlam / sq;
+      const P ds = fs / dfs;
+      for (int l = 0; l < W; ++l) {
+        if (!active[l]) continue;
+        if (!(dfs[l] > 0.0) || !std::isfinite(fs[l])) {
+          active[l] = false;
+          continue;
+        }
+        s[l] -= ds[l];
+        settled[l] = std::fabs(ds[l]) <= 1e-15 * s[l];  // quadratic: the next step is round-off
+        if (settled[l]) active[l] = false;
       }
-      return dt;
     }
-    return 1.0 / s;
+    for (int l = 0; l < W; ++l) {
+      const StepStart& t = st[l];
+      if (t.done) {
+        dt[l] = t.dt;
+      } else if (!settled[l] || !(s[l] > 0.0)) {
+        // Newton did not settle: the fixed-point iteration finishes from the undamped step.
+        const double c2 = t.cos2;
+        auto combo = [c2](double a, double h) {
+          return 0.5 * (a + h) + std::sqrt(0.25 * (a - h) * (a - h) + a * h * c2);
+        };
+        double d = t.dt0;
+        for (int it = 0; it < 60; ++it) {
+          const double dn = 2.0 / std::sqrt(combo(t.w1 + t.ca / d, t.wh + t.cc / d));
+          const bool done = std::fabs(dn - d) <= 1e-14 * d;
+          d = dn;
+          if (done) break;
+        }
+        dt[l] = d;
+      } else {
+        dt[l] = 1.0 / s[l];
+      }
+    }
   }
 
   int elform_;

@@ -11,6 +11,9 @@
 #pragma once
 
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 // The operators must inline into the kernels: called, each returns its pack through memory
 // and nothing vectorises across them (measured: 22 % of the Taylor run in the operators).
@@ -77,6 +80,22 @@ template <int W>
 WEFT_HEX8_INLINE Pack<W> operator-(const Pack<W>& a) {
   Pack<W> r;
   for (int l = 0; l < W; ++l) r.v[l] = -a.v[l];
+  return r;
+}
+
+/// Lane-wise square root. sqrt is correctly rounded (IEEE 754), so the packed instruction gives
+/// each lane the bits of std::sqrt; written with the intrinsic because the library call's errno
+/// path keeps the compiler from packing the loop.
+template <int W>
+WEFT_HEX8_INLINE Pack<W> vsqrt(const Pack<W>& a) {
+  Pack<W> r;
+#if defined(__SSE2__)
+  if constexpr (W % 2 == 0) {
+    for (int l = 0; l < W; l += 2) _mm_storeu_pd(r.v + l, _mm_sqrt_pd(_mm_loadu_pd(a.v + l)));
+    return r;
+  }
+#endif
+  for (int l = 0; l < W; ++l) r.v[l] = std::sqrt(a.v[l]);
   return r;
 }
 
