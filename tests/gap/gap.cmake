@@ -6,6 +6,10 @@ foreach(t campaign extract crater cache failure convergence diagnose screening s
 endforeach()
 add_dependencies(test_gap_cache weft weft-gap)
 add_dependencies(test_gap_failure weft)
+# The 1/10 Taylor bar against the full one (four coarse weft runs, a few seconds).
+weft_add_test(NAME test_gap_scaled LABEL gap SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_gap_scaled.cpp
+              LIBS weft-gap-lib)
+add_dependencies(test_gap_scaled weft)
 # The solver self-test on the coarse Taylor bar: long (a diagnosis per draw).
 weft_add_test(NAME test_gap_selftest_long LABEL long
               SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_gap_selftest_long.cpp LIBS weft-gap-lib)

@@ -13,7 +13,9 @@
 // WEFT_GAP_SELFTEST_DIR (the folder of its run cache, run folders and report.json; default
 // build/test_gap_selftest_long: point it at a folder outside the build to keep the runs) and
 // WEFT_GAP_SELFTEST_DESIGN_STEP (the diagnoses' design lattice, default the campaign's
-// [selftest] design_step; 0: runs where the optimiser goes, as before the lattice).
+// [selftest] design_step; 0: runs where the optimiser goes, as before the lattice) and
+// WEFT_GAP_SELFTEST_CAMPAIGN (another campaign file, relative to the source tree or absolute,
+// e.g. examples/taylor_gap/campaign_scaled.toml: the same bar with the 1/10 bar's shots).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -31,7 +33,10 @@
 using namespace weft::gap;
 
 TEST(GapSelftestLong, TaylorBarScores) {
-  Campaign c = load_campaign(std::string(WEFT_SOURCE_DIR) + "/examples/taylor_gap/campaign.toml");
+  std::string campaign = std::string(WEFT_SOURCE_DIR) + "/examples/taylor_gap/campaign.toml";
+  if (const char* f = std::getenv("WEFT_GAP_SELFTEST_CAMPAIGN"); f && *f)
+    campaign = std::filesystem::path(f).is_absolute() ? std::string(f) : std::string(WEFT_SOURCE_DIR) + "/" + f;
+  Campaign c = load_campaign(campaign);
   std::string dir = std::string(WEFT_BINARY_DIR) + "/test_gap_selftest_long";
   if (const char* d = std::getenv("WEFT_GAP_SELFTEST_DIR"); d && *d) dir = d;
   std::filesystem::create_directories(dir);

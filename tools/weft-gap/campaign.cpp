@@ -129,6 +129,33 @@ std::string resolve(const std::string& dir, const std::string& p) {
   return (fs::path(dir) / p).lexically_normal().string();
 }
 
+}  // namespace
+
+std::set<std::string> template_include_names(const std::string& tpl) {
+  std::set<std::string> names;
+  std::ifstream in(tpl);
+  std::string line;
+  bool next = false;
+  auto trimmed = [](const std::string& s) {
+    const auto a = s.find_first_not_of(" \t\r");
+    return a == std::string::npos ? std::string() : s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
+  };
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] == '*') {
+      std::string kw = trimmed(line);
+      for (auto& ch : kw) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+      next = kw == "*INCLUDE";  // the rule of instantiate(): the first data line is the file
+      continue;
+    }
+    if (!next || line.empty() || line[0] == '$' || trimmed(line).empty()) continue;
+    names.insert(trimmed(line));
+    next = false;
+  }
+  return names;
+}
+
+namespace {
+
 // Splits one CSV line; double quotes protect commas ("a, b").
 std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> out(1);
@@ -462,6 +489,33 @@ Campaign parse_campaign(const std::string& text, const std::string& file, const 
         if (o.name == e.name) ck.add(t, entry, "defined twice");
       c.effects.push_back(e);
     }
+  }
+  // Include swaps name an *INCLUDE line of a deck template. A case's own swaps must be in its
+  // template. An effect's swap applies to the cases whose template has that include and leaves
+  // the others alone (runner.cpp), so a campaign can mix decks (the 1/10 Taylor bar with its own
+  // mesh files beside the full bar: mesh_refinement swaps each bar's coarse mesh for its medium
+  // one); a name no case's template has is a mistake, reported here rather than never applied.
+  if (c.settings.model == "solver") {
+    std::map<std::string, std::set<std::string>> names_of;
+    auto names = [&names_of](const std::string& deck) -> const std::set<std::string>& {
+      auto it = names_of.find(deck);
+      if (it == names_of.end()) it = names_of.emplace(deck, template_include_names(deck)).first;
+      return it->second;
+    };
+    for (const auto& k : c.cases)
+      for (const auto& [n, f] : k.includes)
+        if (fs::exists(k.deck) && !names(k.deck).count(n))
+          ck.errors.push_back(file + ": case '" + k.name + "': include '" + n +
+                              "' is not an *INCLUDE of its deck '" + k.deck + "'");
+    for (const auto& e : c.effects)
+      for (const auto* m : {&e.includes, &e.finer_includes})
+        for (const auto& [n, f] : *m) {
+          bool any = false;
+          for (const auto& k : c.cases) any = any || (fs::exists(k.deck) && names(k.deck).count(n));
+          if (!any && !c.cases.empty())
+            ck.errors.push_back(file + ": effect '" + e.name + "': include '" + n +
+                                "' is not an *INCLUDE of any case's deck");
+        }
   }
   if (root.contains("selftest")) {
     const auto& t = root.at("selftest");

@@ -4,6 +4,7 @@
 // calibrated, the effect catalogue and the diagnosis settings. The calibration / held-out split
 // is part of each case and is fixed here, before anything is fitted.
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -130,6 +131,10 @@ struct Campaign {
 // Reads and checks a campaign; relative paths are relative to the campaign file.
 // measured: replaces [campaign] measured (same data, other assumed uncertainty...).
 Campaign load_campaign(const std::string& path, const std::string& measured = {});
+
+// The include names of a deck template (the first data line after each *INCLUDE, as
+// instantiate() reads them): an include swap (case or effect) is keyed by one of these.
+std::set<std::string> template_include_names(const std::string& deck_path);
 Campaign parse_campaign(const std::string& toml_text, const std::string& file_name,
                         const std::string& dir, const std::string& measured = {});
 // Measured-data CSV (documented in README.md, weft-gap section):

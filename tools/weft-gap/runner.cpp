@@ -204,9 +204,25 @@ std::vector<Prediction> SolverModel::evaluate(const std::vector<Setting>& batch)
   std::vector<RunJob> jobs;
   std::vector<std::vector<size_t>> slots;  // per job: the batch positions it serves
   std::vector<std::string> keys(batch.size());
+  std::map<std::string, std::set<std::string>> names_of;  // deck template -> its include names
+  std::set<std::string> any_names;                        // of any case's template
   for (size_t i = 0; i < batch.size(); ++i) {
     const Case& k = c_.cases[batch[i].case_index];
-    const DeckInstance d = instantiate(k.deck, batch[i].params, batch[i].includes);
+    // An effect's include swap reaches only the cases whose template has that include (a
+    // campaign may mix decks, e.g. the full and the 1/10 Taylor bar, each with its own mesh
+    // files): a name another case's template has is left out here; a name no template of the
+    // campaign has still goes to instantiate(), which refuses it (load_campaign reports both
+    // kinds of mistake before any run).
+    if (names_of.empty())
+      for (const auto& kc : c_.cases)
+        if (!names_of.count(kc.deck))
+          for (const auto& n : names_of.emplace(kc.deck, template_include_names(kc.deck)).first->second)
+            any_names.insert(n);
+    const auto& own = names_of.at(k.deck);
+    std::map<std::string, std::string> inc;
+    for (const auto& [n, f] : batch[i].includes)
+      if (own.count(n) || !any_names.count(n)) inc[n] = f;
+    const DeckInstance d = instantiate(k.deck, batch[i].params, inc);
     if (!d.errors.empty()) {
       std::string e;
       for (const auto& m : d.errors) e += (e.empty() ? "" : "; ") + m;
