@@ -10,6 +10,7 @@
 
 #include "io/keyword_reader.h"
 #include "meshgen.h"
+#include "weaver.h"
 #include "recipe.h"
 
 namespace weft::fabric {
@@ -208,9 +209,9 @@ ImpactRun run_impact(const LayerInput& layer, const MembraneRatios* ratios, cons
   d += "$ made by weft::fabric::run_impact; units kg, m, s. The study's section 2.3 comparison run.\n";
   d += "*CONTROL_TERMINATION\n" + fmt("%.9g,0", o.end_time);
   d += "*CONTROL_TIMESTEP\n0.0,0.9\n";
-  // The included layer's yarn-yarn single surface contact on the actual yarn thickness
-  // (SSTHK 1), as the layer was woven with it (weaver.cpp); card 1 at LS-DYNA's defaults.
-  d += "*CONTROL_CONTACT\n0.1,0,1,0,1,0,1,0\n0,0,0,0,0,1,0,0\n";
+  // The included layer's yarn-yarn single surface contact under the SSTHK the layer was woven
+  // with (its report; layers from before the recipe key: 1), card 1 at LS-DYNA's defaults.
+  d += weave::control_contact_card(weave::woven_ssthk(layer.report));
   d += "*DATABASE_GLSTAT\n" + fmt("%.9g,0", o.end_time / 200);
   d += "*DATABASE_NODOUT\n" + fmt("%.9g,0", o.nodout_dt);
   d += "*DATABASE_BINARY_D3PLOT\n" + fmt("%.9g,0", o.d3plot_dt);

@@ -99,9 +99,9 @@ TensionResult run_tension(const std::string& recipe_toml, const std::string& rec
   std::string d = "*KEYWORD\n*TITLE\n" + recipe_name + ": warp strip tension (weft-layers tension)\n";
   d += "$ made by weft::fabric::run_tension; units kg, m, s. Study section 2.2, Fig. 3.\n";
   d += "*CONTROL_TERMINATION\n" + num(t_end) + ",0\n*CONTROL_TIMESTEP\n0.0," + num(rec.tssfac) + "\n";
-  // The strip's single surface contact on the actual yarn thickness (SSTHK 1), as the layer
-  // was woven with it (weaver.cpp); card 1 at LS-DYNA's defaults.
-  d += "*CONTROL_CONTACT\n0.1,0,1,0,1,0,1,0\n0,0,0,0,0,1,0,0\n";
+  // The strip's single surface contact under the SSTHK it was woven with (the recipe's
+  // [contact] ssthk), card 1 at LS-DYNA's defaults.
+  d += weave::control_contact_card(rec.ssthk);
   d += "*PART\nyarn\n1,1,1\n*PART\nyarn_nofail\n2,1,2\n*SECTION_SHELL\n1,2,1.0,1\n";
   d += num(rec.height) + "," + num(rec.height) + "," + num(rec.height) + "," + num(rec.height) + "\n";
   if (rec.failure_law == weave::FailureLaw::yarn_elastic_brittle) {

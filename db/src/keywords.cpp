@@ -115,13 +115,12 @@ void write_contact(Writer& w, const ContactDef& c) {
   // Always with _ID so that ids survive stacking (LS-DYNA numbers contacts without _ID by
   // position, which a package would collide).
   std::string kw = c.keyword;
-  // A single surface contact's shell thickness is the master deck's business (*CONTROL_CONTACT
-  // SSTHK, which a layer cannot hold): say so where the contact is, since the two settings give
-  // different contacts wherever a shell is thicker than 0.4 x its shortest edge.
+  // A single surface contact's shell thickness follows *CONTROL_CONTACT SSTHK: say so where the
+  // contact is, since the two settings give different contacts wherever a shell is thicker than
+  // 0.4 x its shortest edge (a woven layer's export states its own, layer_keywords).
   if (c.single_surface && !(c.fields.get_or("SAST", 0.0) > 0.0))
-    w.line("$ shell contact thickness from the master deck's *CONTROL_CONTACT SSTHK (0, LS-DYNA's "
-           "default: at most 0.4 x the element's shortest edge; 1: actual); weft's woven layers are "
-           "made for SSTHK 1");
+    w.line("$ shell contact thickness from *CONTROL_CONTACT SSTHK (0, LS-DYNA's default: at most "
+           "0.4 x the element's shortest edge; 1: actual)");
   w.kw(kw + "_ID");
   // CID then the heading after the comma (free text, commas allowed).
   w.out += std::to_string(c.id) + "," + c.title.substr(0, 70);
@@ -225,6 +224,32 @@ std::string layer_keywords(const Layer& l, const Registry& reg, const std::strin
       for (auto n : seg) w.i(n);
       w.end();
     }
+  }
+  // A woven layer (one with a recipe) was woven under one *CONTROL_CONTACT SSTHK and its contact
+  // is made for it (weaver.h; the report's "ssthk", absent = 1 for layers woven before the
+  // recipe key existed). The export states that card, as the weave deck did: a master deck
+  // without one then runs the layer as it was made (LS-DYNA reads an include's control card
+  // too), and weft's reader refuses a master deck whose *CONTROL_CONTACT differs, naming both
+  // places (io/control_contact_repeat.h), rather than run the layer thinner or thicker than it
+  // was woven (the single-layer example's outcome flips with it). Copies of one layer in a
+  // package repeat the same card, which the reader accepts; layers of different SSTHK in one
+  // deck are refused, as no one setting can serve both.
+  bool single = false;
+  for (const auto& c : m.contacts) single = single || c.single_surface;
+  if (single && !l.recipe.empty()) {
+    int ssthk = 1;
+    if (l.report.is_object() && l.report.contains("ssthk")) {
+      const auto& v = l.report.at("ssthk");
+      if (!v.is_number_integer() || (v.get<int>() != 0 && v.get<int>() != 1))
+        throw DbError("layer '" + l.name + "': report ssthk = " + v.dump() + " must be 0 or 1");
+      ssthk = v.get<int>();
+    }
+    w.line(std::string("$ woven under *CONTROL_CONTACT SSTHK ") + (ssthk ? "1 (the actual yarn thickness)" :
+           "0 (LS-DYNA's default: at most 0.4 x the shortest edge)") +
+           ", card 1 at LS-DYNA's defaults: a master deck must state the same or none");
+    w.line("*CONTROL_CONTACT");
+    w.line("0.1,0,1,0,1,0,1,0");
+    w.line(std::string("0,0,0,0,0,") + (ssthk ? "1" : "0") + ",0,0");
   }
   for (const auto* c : by_id(m.contacts)) write_contact(w, *c);
   return w.out;

@@ -238,6 +238,8 @@ Recipe parse_recipe(const std::string& toml_text, const std::string& name) {
     t.number("sfs", r.sfs, 0.0, kInf, true, "> 0");
     t.number("friction", r.friction, 0.0, kInf, false, ">= 0");
     t.number("vdc", r.vdc, 0.0, 100.0, false, "in [0, 100] (% critical)");
+    // *CONTROL_CONTACT SSTHK of the weave and of every run of the layer (weaver.h).
+    t.integer("ssthk", r.ssthk, 0, 1);
     t.unknown_keys();
   }
   const double half_patch = (r.yarns - 0.5) * r.pitch;

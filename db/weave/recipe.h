@@ -47,6 +47,13 @@ struct Recipe {
   double sfs = 0.1;        // penalty scale SFSA = SFSB (study: 0.01-1)
   double friction = 0.2;   // static = dynamic yarn-yarn coefficient (study section 4.3: FSs 0.2)
   double vdc = 0.0;        // viscous contact damping [% critical] written into the layer
+  // *CONTROL_CONTACT SSTHK the layer is woven under and made for (ssthk = 0 | 1): 0, LS-DYNA's
+  // default, limits a single surface contact's shell thickness to 0.4 x the element's shortest
+  // edge (the 0.15 mm strips on 0.125 mm edges contact at 0.05 mm); 1 takes the actual
+  // thickness. The default is what an LS-DYNA analyst expects (the study wove in LS-DYNA);
+  // layers stored before the key existed were woven under 1 and read as 1 (weaver.h,
+  // woven_ssthk).
+  int ssthk = 0;
 
   // [membrane] orthotropic far field tied to the patch edge (study section 2.3)
   double extent = 0.1;          // half-size of the whole layer [m] (quarter: 0..extent)

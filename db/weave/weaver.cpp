@@ -332,6 +332,33 @@ void for_each_penetration(const PatchGeometry& g, F&& f) {
 
 }  // namespace
 
+PatchGeometry contact_geometry(const PatchGeometry& g, int ssthk) {
+  PatchGeometry c = g;
+  if (ssthk == 1) return c;
+  // SSTHK 0 as weft's penalty contact applies it (plugins/contacts/penalty_surface/
+  // ssthk_limits.h): a quad's thickness at most 0.4 x its shortest edge in these coordinates
+  // (the layer's own: a run of the layer takes its edges from its initial geometry), a node's
+  // at most the largest limit of its quads.
+  const int m = static_cast<int>(g.quad_thick.size());
+  std::vector<double> node_cap(g.node_thick.size(), -1.0);
+  for (int q = 0; q < m; ++q) {
+    const int* cn = &g.quads[4 * q];
+    double e = INFINITY;
+    for (int k = 0; k < 4; ++k) {
+      const double* a = &g.x[3 * cn[k]];
+      const double* b = &g.x[3 * cn[(k + 1) % 4]];
+      e = std::min(e, std::sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
+                                (b[2] - a[2]) * (b[2] - a[2])));
+    }
+    const double cap = 0.4 * e;
+    c.quad_thick[q] = std::min(g.quad_thick[q], cap);
+    for (int k = 0; k < 4; ++k) node_cap[cn[k]] = std::max(node_cap[cn[k]], cap);
+  }
+  for (size_t i = 0; i < c.node_thick.size(); ++i)
+    if (node_cap[i] >= 0.0) c.node_thick[i] = std::min(g.node_thick[i], node_cap[i]);
+  return c;
+}
+
 double max_penetration(const PatchGeometry& g) {
   double worst = 0.0;
   for_each_penetration(g, [&](int, int, double pen, const double*) { worst = std::max(worst, pen); });
@@ -420,11 +447,14 @@ WovenLayer weave(const std::string& recipe_toml, const std::string& recipe_name,
     d.line("*KEYWORD");
     d.line("*CONTROL_TERMINATION").fmt("%.9g,0", t_end);
     d.line("*CONTROL_TIMESTEP").fmt("0.0,%.6g", r.tssfac);
-    // The yarns' single surface contact takes their actual thickness (SSTHK 1): a 0.15 mm
-    // strip on 0.125 mm edges would get 0.05 mm under LS-DYNA's default limit (SSTHK 0,
-    // 0.4 x the shortest edge), and the weave is designed with the thickness it has. Card 1
-    // at LS-DYNA's defaults.
-    d.line("*CONTROL_CONTACT").line("0.1,0,1,0,1,0,1,0").line("0,0,0,0,0,1,0,0");
+    // The yarns' single surface contact under the recipe's SSTHK ([contact] ssthk): 0, LS-DYNA's
+    // default, limits a strip's contact thickness to 0.4 x its shortest edge (0.15 mm strips on
+    // 0.125 mm edges: 0.05 mm), 1 takes the actual thickness. The layer is woven under the
+    // setting it is impacted with: a layer woven thick and impacted thin starts with its
+    // crossings apart in contact terms (the weave's crossing pressure lost), one woven thin and
+    // impacted thick starts interpenetrated. Card 1 at LS-DYNA's defaults.
+    const std::string cc = control_contact_card(r.ssthk);
+    d.line(cc.substr(0, cc.size() - 1));
     d.line("*PART").line("warps").line("1,1,1");
     d.line("*PART").line("wefts").line("2,1,1");
     d.line("*SECTION_SHELL").line("1,2,1.0,1");
@@ -640,9 +670,14 @@ WovenLayer weave(const std::string& recipe_toml, const std::string& recipe_name,
   // would push the yarns apart at t = 0 with energy nothing stored (weft books it as contact-
   // made energy). As LS-DYNA does with initial penetrations of automatic contacts, the
   // penetrating nodes are moved out, without stress, before the layer is written.
-  const double pen_woven = max_penetration(P.geo);
+  // Measured with the thickness the layer's contact takes under its SSTHK (contact_geometry):
+  // under SSTHK 0 the actual thickness would find every crossing 0.1 mm deep and push the
+  // yarns apart.
+  PatchGeometry cgeo = contact_geometry(P.geo, r.ssthk);
+  const double pen_woven = max_penetration(cgeo);
   int moved = 0;
-  const double pushed = remove_penetrations(P.geo, moved);
+  const double pushed = remove_penetrations(cgeo, moved);
+  P.geo.x = cgeo.x;
   double axial_sum[2] = {0, 0}, relaxed_sum[2] = {0, 0};
   int axial_n[2] = {0, 0};
   for (int q = 0; q < nq; ++q) {
@@ -651,7 +686,7 @@ WovenLayer weave(const std::string& recipe_toml, const std::string& recipe_name,
     relaxed_sum[dir] += sig[6 * q + dir];
     ++axial_n[dir];
   }
-  const double pen = max_penetration(P.geo);
+  const double pen = max_penetration(cgeo);
 
   // Crimp: centre-line length over projected length, minus 1, averaged over the yarns of a direction.
   double crimp_sum[2] = {0, 0};
@@ -845,8 +880,9 @@ WovenLayer weave(const std::string& recipe_toml, const std::string& recipe_name,
   k.line("*SET_PART_LIST_TITLE").line("layer").line("2").line("1,2,3");
   sets["yarns"] = {{"id", 1}, {"type", "part"}, {"use", "yarn-yarn single-surface contact"}};
   sets["layer"] = {{"id", 2}, {"type", "part"}, {"use", "every part of the layer"}};
-  k.line("$ yarn-yarn contact: penalty scale SFS, friction FS = FD; made for the actual yarn thickness "
-         "(*CONTROL_CONTACT SSTHK 1 in the master deck)");
+  k.line(std::string("$ yarn-yarn contact: penalty scale SFS, friction FS = FD; woven under *CONTROL_CONTACT SSTHK ") +
+         (r.ssthk ? "1 (the actual yarn thickness)" : "0 (at most 0.4 x the shortest edge)") +
+         ": a master deck must state the same");
   k.line("*CONTACT_AUTOMATIC_SINGLE_SURFACE").line("1,0,2,0");
   k.fmt("%.6g,%.6g,0,0,%.6g,0,0,0", r.friction, r.friction, r.vdc);
   k.fmt("%.6g,%.6g", r.sfs, r.sfs);
@@ -903,7 +939,8 @@ WovenLayer weave(const std::string& recipe_toml, const std::string& recipe_name,
       {"patch_nodes", nn},
       {"patch_elements", nq},
       {"patch_half_size", P.L},
-      {"weaver_version", kWeaverVersion}};
+      {"weaver_version", kWeaverVersion},
+      {"ssthk", r.ssthk}};
   out.meta = {{"name", r.name.empty() ? recipe_name : r.name},
               {"units", "kg, m, s (N, Pa)"},
               {"parts", parts},

@@ -8,6 +8,7 @@
 // its edge, the relaxed stresses scaled to the recipe's residual fraction.
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,29 @@ struct WovenLayer {
 // weaves again): the solver's version string does not move with the weaver.
 //   1: until stop 17 (layers without the field are taken as 1).
 //   2: weft shells and the membrane beyond the weft ends numbered with edge 1-2 along the fibres.
-inline constexpr int kWeaverVersion = 2;
+//   3: the recipe's [contact] ssthk (default 0, LS-DYNA's) is the weave's *CONTROL_CONTACT SSTHK
+//      and the layer's; until 2 every layer was woven under SSTHK 1, whatever its recipe says.
+inline constexpr int kWeaverVersion = 3;
+
+// The *CONTROL_CONTACT SSTHK a stored layer was woven under and is made for, from its report
+// ("ssthk", written since weaver version 3). A report without it is of a layer woven before the
+// recipe key existed, under SSTHK 1: it reads as 1, so that the library's layers keep their
+// meaning (its stored recipe, parsed today, would say the new default 0).
+inline int woven_ssthk(const nlohmann::json& report) {
+  if (!report.is_object() || !report.contains("ssthk")) return 1;
+  const auto& v = report.at("ssthk");
+  if (!v.is_number_integer() || (v.get<int>() != 0 && v.get<int>() != 1))
+    throw std::runtime_error("layer report: ssthk = " + v.dump() + " must be 0 or 1");
+  return v.get<int>();
+}
+
+// The *CONTROL_CONTACT a run of a layer woven under `ssthk` states: card 1 at LS-DYNA's
+// defaults, card 2 with that SSTHK. The weave, the layer's export and weft-layers' tension and
+// impact decks write the same text, so that weft's reader accepts them together (a repeated
+// *CONTROL_CONTACT must agree in every field) and refuses a master deck that states another.
+inline std::string control_contact_card(int ssthk) {
+  return std::string("*CONTROL_CONTACT\n0.1,0,1,0,1,0,1,0\n0,0,0,0,0,") + (ssthk ? "1" : "0") + ",0,0\n";
+}
 
 // Throws RecipeError for a bad recipe (every problem, naming the entry and line) and
 // std::runtime_error when the weave does not relax (saying how far it got).
@@ -67,6 +90,10 @@ struct PatchGeometry {
   std::vector<char> locked;         // [3 n] degrees of freedom a correction must not move (may be empty)
 };
 double max_penetration(const PatchGeometry& g);
+// The same geometry with the thickness a single surface contact takes under *CONTROL_CONTACT
+// SSTHK `ssthk`: 1 the actual one, 0 at most 0.4 x the shortest edge of each quad in g.x (a
+// node: of the largest limit of its quads), as weft's penalty contact does.
+PatchGeometry contact_geometry(const PatchGeometry& g, int ssthk);
 // Moves penetrating nodes out along the direction of the quad they are deepest in (its normal,
 // or from its closest edge or vertex), without stress, as LS-DYNA removes initial penetrations
 // of automatic contacts; returns the largest total move of a node and the number of nodes moved.

@@ -34,14 +34,16 @@ $#  endtim    endcyc     dtmin    endeng    endmas
 *CONTROL_TIMESTEP
 $#  dtinit    tssfac      isdo    tslimt     dt2ms      lctm     erode     ms1st
        0.0       0.9         0       0.0    &dt2ms         0         0
-$ The layer's yarn-yarn single surface contact on the actual yarn thickness (SSTHK 1), as the
-$ layer was woven with it: under LS-DYNA's default SSTHK 0 the 0.15 mm yarn shells on 0.125 mm
-$ edges would contact at 0.4 x 0.125 = 0.05 mm. Card 1 at LS-DYNA's defaults.
+$ The layer's yarn-yarn single surface contact under LS-DYNA's default SSTHK 0, as the layer is
+$ woven (its recipe's [contact] ssthk = 0): a strip's contact thickness is at most 0.4 x its
+$ shortest edge, 0.4 x 0.125 = 0.05 mm for the 0.156 / 0.071 mm strips. The exported layer
+$ states the same *CONTROL_CONTACT; weft refuses the deck if the two differ. Card 1 at
+$ LS-DYNA's defaults.
 *CONTROL_CONTACT
 $#  slsfac    rwpnal    islchk    shlthk    penopt    thkchg     orien    enmass
        0.1       0.0         1         0         1         0         1         0
 $#  usrstr    usrfrc     nsbcs    interm     xpene     ssthk      ecdt   tiedprj
-         0         0         0         0       0.0         1         0         0
+         0         0         0         0       0.0         0         0         0
 $
 $ ---------------------------------------------------------------------- output
 $ States every 1 us: the fabric deflection zi/zp is read from them (tools/post/single_layer.cpp).

@@ -2,3 +2,5 @@
 weft_add_test(NAME test_weave LABEL weave SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_weave.cpp LIBS weft-weave)
 # A stalled weave relaxation (4 elements per pitch) stops early naming the recipe entry.
 weft_add_test(NAME test_weave_stall LABEL weave SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_weave_stall.cpp LIBS weft-weave)
+# The recipe's [contact] ssthk: the SSTHK a layer is woven under (issue 11), about 1 s.
+weft_add_test(NAME test_weave_ssthk LABEL weave SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_weave_ssthk.cpp LIBS weft-weave)
