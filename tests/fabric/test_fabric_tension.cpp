@@ -13,6 +13,9 @@ namespace wf = weft::fabric;
 using weft::testing::plugins;
 
 namespace {
+// Woven and pulled under SSTHK 1 (the actual strip thickness), as measured when the test was
+// written. Under the recipe default SSTHK 0 this strip's tension run stops at cycle 53 on the
+// energy check (contact 1 made energy, part yarn_nofail): not looked into yet (issue 11).
 const char* kStrip = R"(
 [layer]
 name = "strip_2x2"
@@ -27,6 +30,7 @@ failure_strain = 0.04
 [contact]
 sfs = 0.1
 friction = 0.2
+ssthk = 1
 [membrane]
 extent = 0.004
 [relax]

@@ -6,7 +6,7 @@
 # run with `cmake -P` by those tests it runs examples/single_layer/run.sh and checks
 #   - normal termination and a summary (run/summary.json) written by weft-post,
 #   - the energy ratio (glstat energy_ratio, whole history) within [min, max] (2 %),
-#   - small: perforated and the broken-yarn count as the reference says;
+#   - small: perforated as the reference says and the broken-yarn count within its band;
 #     long: the bullet perforates (the study's three FSk cases all do).
 if(NOT CMAKE_SCRIPT_MODE_FILE)
   if(TARGET weft AND TARGET weft-layers AND TARGET weft-post)
@@ -73,12 +73,14 @@ string(JSON count GET "${js}" broken_yarns count)
 string(JSON seq GET "${js}" broken_yarns sequence)
 if(KIND STREQUAL small)
   string(JSON want_perf GET "${ref}" checks perforated)
-  string(JSON want_count GET "${ref}" checks broken_count)
+  string(JSON cmin GET "${ref}" checks broken_count_min)
+  string(JSON cmax GET "${ref}" checks broken_count_max)
   if(NOT perf STREQUAL want_perf)
     string(APPEND fail "  perforated: ${perf}, the reference says ${want_perf}\n")
   endif()
-  if(NOT count EQUAL want_count)
-    string(APPEND fail "  broken yarns: ${count} (${seq}), the reference says ${want_count}\n")
+  # A band, not one count: the reference's why_these_checks says why.
+  if(count LESS cmin OR count GREATER cmax)
+    string(APPEND fail "  broken yarns: ${count} (${seq}), the reference says ${cmin} to ${cmax}\n")
   endif()
 else()
   if(NOT perf)

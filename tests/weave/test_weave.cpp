@@ -27,9 +27,12 @@ weft::weave::WovenLayer weave(const std::string& recipe) {
   return weft::weave::weave(recipe, "small.toml", o);
 }
 
-// 4 x 4 yarns, quarter, the study's yarn, 8 elements per pitch: about 0.3 s.
+// 4 x 4 yarns, quarter, the study's yarn, 8 elements per pitch: about 0.3 s. Woven under SSTHK 1
+// (the actual strip thickness), the setting these tests' bounds were measured with; the recipe
+// default SSTHK 0 (0.05 mm contact on 0.125 mm edges) weaves a thinner layer with a tenth of
+// the crimp (0.22 mm, 0.15 %: test_weave_ssthk.cpp).
 std::string small(const std::string& extra = "") {
-  return "[weave]\nyarns = 4\n[membrane]\nextent = 0.01\n" + extra;
+  return "[weave]\nyarns = 4\n[membrane]\nextent = 0.01\n[contact]\nssthk = 1\n" + extra;
 }
 
 // The layer include read back through weft's reader (with a wrapper that makes it a deck).

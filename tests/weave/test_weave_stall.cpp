@@ -29,10 +29,15 @@ std::string weave_error(const std::string& recipe) {
 
 }  // namespace
 
+// Both stall cases are weaves under SSTHK 1 (the actual strip thickness), where the stall was
+// found: under SSTHK 0 (the recipe default since issue 11) the same coarse weave settles, its
+// crossings held by the 0.1 mm contact of the 0.25 mm edges (the small stand-in of
+// examples/single_layer relaxes in 179 cycles).
 TEST(Weave, a_stalled_relaxation_stops_naming_elements_per_pitch) {
   // Tolerance 7e-5: the floor (1.1e-4) is more than 1.5 x above it, so the weaver stops early.
   const std::string msg = weave_error(
-      "[weave]\nyarns = 6\nelements_per_pitch = 4\n[membrane]\nextent = 0.02\n[relax]\ntolerance = 7e-5\n");
+      "[weave]\nyarns = 6\nelements_per_pitch = 4\n[membrane]\nextent = 0.02\n[relax]\ntolerance = 7e-5\n"
+      "[contact]\nssthk = 1\n");
   ASSERT_FALSE(msg.empty()) << "the coarse weave settled: the test no longer sees a stall";
   EXPECT_NE(msg.find("coarse.toml: the weaving run does not settle"), std::string::npos) << msg;
   EXPECT_NE(msg.find("[weave] elements_per_pitch = 4 is too coarse"), std::string::npos) << msg;
@@ -44,7 +49,7 @@ TEST(Weave, a_stalled_relaxation_stops_naming_elements_per_pitch) {
 // (a floor that close may dip under it and settle), and its error then names the entry too.
 TEST(Weave, a_relaxation_unsettled_at_max_time_names_elements_per_pitch) {
   const std::string msg =
-      weave_error("[weave]\nyarns = 6\nelements_per_pitch = 4\n[membrane]\nextent = 0.02\n");
+      weave_error("[weave]\nyarns = 6\nelements_per_pitch = 4\n[membrane]\nextent = 0.02\n[contact]\nssthk = 1\n");
   ASSERT_FALSE(msg.empty()) << "the coarse weave settled: the test no longer sees a stall";
   EXPECT_NE(msg.find("coarse.toml: the weaving run did not relax"), std::string::npos) << msg;
   EXPECT_NE(msg.find("[weave] elements_per_pitch = 4 is too coarse"), std::string::npos) << msg;
