@@ -225,7 +225,8 @@ std::string layer_keywords(const Layer& l, const Registry& reg, const std::strin
       w.end();
     }
   }
-  // A woven layer (one with a recipe) was woven under one *CONTROL_CONTACT SSTHK and its contact
+  // A woven layer (one with a recipe, or whose report records ssthk: an export imported again)
+  // was woven under one *CONTROL_CONTACT SSTHK and its contact
   // is made for it (weaver.h; the report's "ssthk", absent = 1 for layers woven before the
   // recipe key existed). The export states that card, as the weave deck did: a master deck
   // without one then runs the layer as it was made (LS-DYNA reads an include's control card
@@ -236,9 +237,10 @@ std::string layer_keywords(const Layer& l, const Registry& reg, const std::strin
   // deck are refused, as no one setting can serve both.
   bool single = false;
   for (const auto& c : m.contacts) single = single || c.single_surface;
-  if (single && !l.recipe.empty()) {
+  const bool has_key = l.report.is_object() && l.report.contains("ssthk");
+  if (single && (!l.recipe.empty() || has_key)) {
     int ssthk = 1;
-    if (l.report.is_object() && l.report.contains("ssthk")) {
+    if (has_key) {
       const auto& v = l.report.at("ssthk");
       if (!v.is_number_integer() || (v.get<int>() != 0 && v.get<int>() != 1))
         throw DbError("layer '" + l.name + "': report ssthk = " + v.dump() + " must be 0 or 1");

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "io/control_contact_repeat.h"
 #include "io/keyword_reader.h"
 #include "model/input_error.h"
 #include "schema.h"
@@ -378,6 +379,18 @@ std::vector<std::string> LayerStore::put(const std::string& name, const std::str
   if (!text.empty() && text.back() != '\n') text += '\n';
   text += "*END\n";
   Model m = read_deck_text(text, src, *plugins_.registry);
+  // A woven layer's export states the *CONTROL_CONTACT it was woven under (keywords.cpp: card 1
+  // at LS-DYNA's defaults, SSTHK 0 or 1). Importing that export again keeps its SSTHK in the
+  // report; any other *CONTROL_CONTACT is the master deck's business and refused below.
+  int card_ssthk = -1;
+  if (m.control_contact.given) {
+    ControlContact woven;
+    woven.ssthk = m.control_contact.ssthk;
+    if (control_contact_difference(woven, m.control_contact).empty()) {
+      card_ssthk = m.control_contact.ssthk;
+      m.control_contact = ControlContact{};
+    }
+  }
   auto bad = not_storable(m);
   if (!bad.empty()) throw InputError(bad);
   Layer l;
@@ -386,6 +399,15 @@ std::vector<std::string> LayerStore::put(const std::string& name, const std::str
   l.recipe = recipe_toml;
   l.model = std::move(m);
   apply_meta(l, meta, src);
+  if (card_ssthk >= 0) {
+    if (!l.report.is_object()) l.report = nlohmann::json::object();
+    if (l.report.contains("ssthk") && l.report["ssthk"] != card_ssthk)
+      throw DbError(src + ": *CONTROL_CONTACT SSTHK " + std::to_string(card_ssthk) +
+                    " but the layer's report says ssthk " + l.report["ssthk"].dump());
+    // A woven layer's report without the key already means SSTHK 1 (keywords.cpp): left as it
+    // is, so that a layer exported and imported again keeps its content hash.
+    if (!(card_ssthk == 1 && !l.recipe.empty() && !l.report.contains("ssthk"))) l.report["ssthk"] = card_ssthk;
+  }
   auto warnings = l.model.warnings;
   put_layer(std::move(l), opt.replace, opt.states);
   return warnings;

@@ -89,3 +89,29 @@ TEST(LayerSsthk, a_master_deck_stating_another_ssthk_is_refused_naming_both_plac
   ASSERT_EQ(e.size(), 1u);
   EXPECT_NE(e[0].find("(SSTHK 0 vs 1)"), std::string::npos) << e[0];
 }
+
+// The export read back into a library keeps its SSTHK (the card goes into the report); a
+// *CONTROL_CONTACT other than the one an export writes stays the master deck's and is refused.
+TEST(LayerSsthk, an_exported_layer_imports_again_with_its_ssthk) {
+  const std::string dir = scratch();
+  LayerStore s(dir + "/l.db", plugins(), true);
+  nlohmann::json meta = woven_meta();
+  meta["report"]["ssthk"] = 0;
+  weft::db::PutOptions o;
+  o.source_name = data("woven_strips.k");
+  s.put("thin", woven_recipe(), woven_text(), meta, o);
+  const std::string text = s.export_include("thin");
+  nlohmann::json bare = woven_meta();
+  bare["report"].erase("ssthk");
+  s.put("again", woven_recipe(), text, bare);
+  EXPECT_EQ(s.get("again").report["ssthk"], 0);
+  EXPECT_NE(s.export_include("again").find(kCard0), std::string::npos);
+  // The card and a report that disagree: an error, not a guess.
+  nlohmann::json one = woven_meta();
+  one["report"]["ssthk"] = 1;
+  EXPECT_THROW(s.put("clash", woven_recipe(), text, one), weft::db::DbError);
+  // Another card 1 (SLSFAC 0.05): not a layer's.
+  std::string other = text;
+  other.replace(other.find("\n0.1,0,1,0,1,0,1,0\n"), 20, "\n0.05,0,1,0,1,0,1,0\n");
+  EXPECT_THROW(s.put("other", woven_recipe(), other, bare), weft::InputError);
+}
