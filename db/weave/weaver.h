@@ -67,7 +67,10 @@ inline int woven_ssthk(const nlohmann::json& report) {
 // impact decks write the same text, so that weft's reader accepts them together (a repeated
 // *CONTROL_CONTACT must agree in every field) and refuses a master deck that states another.
 inline std::string control_contact_card(int ssthk) {
-  return std::string("*CONTROL_CONTACT\n0.1,0,1,0,1,0,1,0\n0,0,0,0,0,") + (ssthk ? "1" : "0") + ",0,0\n";
+  std::string card = "*CONTROL_CONTACT\n0.1,0,1,0,1,0,1,0\n0,0,0,0,0,";
+  card += ssthk ? '1' : '0';
+  card += ",0,0\n";
+  return card;
 }
 
 // Throws RecipeError for a bad recipe (every problem, naming the entry and line) and
