@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include "bench_decks.h"
+#include "contact_stats_run.h"
 #include "io/keyword_reader.h"
 #include "plugin/loader.h"
 #include "time/solver.h"
@@ -45,23 +46,12 @@ End run(weft::Model model, bool incremental, int threads) {
     if (!incremental) c.fields.set("BSORT", 1.0);
   }
   End e;
-  setenv("WEFT_CONTACT_STATS", "1", 1);
-  ::testing::internal::CaptureStderr();
-  {
-    weft::RunOptions o;
-    o.write_files = false;
-    o.progress = 0;
-    o.threads = threads;
-    weft::Solver s(model, registry(), o);
-    const auto r = s.run();
-    EXPECT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
-    e.x = s.x();
-    e.v = s.v();
-    e.sliding = r.energies.sliding;
-    e.eroded = r.energies.eroded_internal + r.energies.eroded_kinetic;
-  }
-  const std::string err = ::testing::internal::GetCapturedStderr();
-  unsetenv("WEFT_CONTACT_STATS");
+  auto got = weft::testing::run_with_contact_stats(model, registry(), threads);
+  e.x = std::move(got.x);
+  e.v = std::move(got.v);
+  e.sliding = got.energies.sliding;
+  e.eroded = got.energies.eroded_internal + got.energies.eroded_kinetic;
+  const std::string& err = got.stats;
   const std::regex line("penalty_surface: ([0-9]+) full and ([0-9]+) incremental searches");
   for (std::sregex_iterator it(err.begin(), err.end(), line), end; it != end; ++it) {
     e.full += std::stoll((*it)[1]);

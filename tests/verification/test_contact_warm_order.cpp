@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bench_decks.h"
+#include "contact_stats_run.h"
 #include "io/keyword_reader.h"
 #include "plugin/loader.h"
 #include "time/solver.h"
@@ -39,22 +40,11 @@ struct End {
 End run(weft::Model model, bool warm, int threads) {
   for (auto& c : model.contacts) c.fields.set("WARM", warm ? 1.0 : 0.0);
   End e;
-  setenv("WEFT_CONTACT_STATS", "1", 1);
-  ::testing::internal::CaptureStderr();
-  {
-    weft::RunOptions o;
-    o.write_files = false;
-    o.progress = 0;
-    o.threads = threads;
-    weft::Solver s(model, registry(), o);
-    const auto r = s.run();
-    EXPECT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
-    e.x = s.x();
-    e.v = s.v();
-    e.sliding = r.energies.sliding;
-  }
-  const std::string err = ::testing::internal::GetCapturedStderr();
-  unsetenv("WEFT_CONTACT_STATS");
+  auto got = weft::testing::run_with_contact_stats(model, registry(), threads);
+  e.x = std::move(got.x);
+  e.v = std::move(got.v);
+  e.sliding = got.energies.sliding;
+  const std::string& err = got.stats;
   const std::regex line("([0-9]+) projections in force\\(\\)");
   for (std::sregex_iterator it(err.begin(), err.end(), line), end; it != end; ++it) {
     e.projected += std::stoll((*it)[1]);

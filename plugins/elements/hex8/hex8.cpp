@@ -708,6 +708,25 @@ class Hex8 final : public weft::Element {
     return Status::ok;
   }
 
+  /// The nodal coordinates and velocities of the elements e0 .. e0 + m - 1 into lanes 0 .. m - 1
+  /// of the pack (coordinate i of node a at i * 8 + a); the spare lanes of a short last pack
+  /// repeat its last element (computed, never written back).
+  template <int W>
+  static void gather_xv(const ElementBlock& b, int32_t e0, int32_t m, weft_hex8::Pack<W>* x,
+                        weft_hex8::Pack<W>* v) {
+    for (int l = 0; l < W; ++l) {
+      const int32_t* conn = b.conn + (e0 + std::min<int32_t>(l, m - 1)) * kNpe;
+      for (int a = 0; a < kNpe; ++a) {
+        const double* xs = b.nodes.x + 3 * static_cast<int64_t>(conn[a]);
+        const double* vs = b.nodes.v + 3 * static_cast<int64_t>(conn[a]);
+        for (int i = 0; i < 3; ++i) {
+          x[i * 8 + a][l] = xs[i];
+          v[i * 8 + a][l] = vs[i];
+        }
+      }
+    }
+  }
+
   /// Pass 1 of ELFORM 1 for the m <= W elements e0 .. e0 + m - 1 side by side: the mid-step
   /// and x^n volume gradients, the velocity gradient, the strain increment and the
   /// Hughes-Winget rotation; a short last pack repeats its last element in the spare lanes
@@ -720,17 +739,9 @@ class Hex8 final : public weft::Element {
     using P = weft_hex8::Pack<W>;
     const double dt = b.dt;
     P x[24], v[24], xh[24], bh[24], bn[24], sig[6];
+    gather_xv(b, e0, m, x, v);
     for (int l = 0; l < W; ++l) {
       const int32_t e = e0 + std::min<int32_t>(l, m - 1);
-      const int32_t* conn = b.conn + e * kNpe;
-      for (int a = 0; a < kNpe; ++a) {
-        const double* xs = b.nodes.x + 3 * static_cast<int64_t>(conn[a]);
-        const double* vs = b.nodes.v + 3 * static_cast<int64_t>(conn[a]);
-        for (int i = 0; i < 3; ++i) {
-          x[i * 8 + a][l] = xs[i];
-          v[i * 8 + a][l] = vs[i];
-        }
-      }
       for (int k = 0; k < 6; ++k) sig[k][l] = b.stress[6 * e + k];
     }
     for (int k = 0; k < 24; ++k) xh[k] = x[k] - 0.5 * dt * v[k];
@@ -791,17 +802,9 @@ class Hex8 final : public weft::Element {
     const double dt = b.dt;
     const bool hg = qm_ > 0.0;
     P x[24], v[24], bn[24], vn;
+    gather_xv(b, e0, m, x, v);
     for (int l = 0; l < W; ++l) {
       const int32_t e = e0 + std::min<int32_t>(l, m - 1);
-      const int32_t* conn = b.conn + e * kNpe;
-      for (int a = 0; a < kNpe; ++a) {
-        const double* xs = b.nodes.x + 3 * static_cast<int64_t>(conn[a]);
-        const double* vs = b.nodes.v + 3 * static_cast<int64_t>(conn[a]);
-        for (int i = 0; i < 3; ++i) {
-          x[i * 8 + a][l] = xs[i];
-          v[i * 8 + a][l] = vs[i];
-        }
-      }
       const double* gs = geo + kScGeo * e;
       for (int k = 0; k < 24; ++k) bn[k][l] = gs[kScB + k];
       vn[l] = gs[kScVn];
