@@ -41,10 +41,15 @@ inline nlohmann::json woven_meta() { return nlohmann::json::parse(slurp(data("wo
 inline std::string woven_text() { return slurp(data("woven_strips.k")); }
 inline std::string woven_recipe() { return slurp(data("woven_strips.toml")); }
 
-inline void put_woven(weft::db::LayerStore& s, const std::string& name) {
+// report_ssthk >= 0: the layer's report states that *CONTROL_CONTACT SSTHK (woven under it);
+// -1: no "ssthk" in the report, as for layers woven before the recipe key existed.
+inline void put_woven(weft::db::LayerStore& s, const std::string& name, int report_ssthk = -1,
+                      const std::string& recipe = woven_recipe()) {
   weft::db::PutOptions o;
   o.source_name = data("woven_strips.k");
-  s.put(name, woven_recipe(), woven_text(), woven_meta(), o);
+  nlohmann::json meta = woven_meta();
+  if (report_ssthk >= 0) meta["report"]["ssthk"] = report_ssthk;
+  s.put(name, recipe, woven_text(), meta, o);
 }
 
 // A flat yarn-like layer of nx x ny shells (0.1 mm), per-node thickness and a residual stress

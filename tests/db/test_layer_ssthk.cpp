@@ -62,11 +62,7 @@ TEST(LayerSsthk, export_states_the_woven_ssthk_and_legacy_layers_read_as_1) {
 TEST(LayerSsthk, a_master_deck_stating_another_ssthk_is_refused_naming_both_places) {
   const std::string dir = scratch();
   LayerStore s(dir + "/l.db", plugins(), true);
-  nlohmann::json meta = woven_meta();
-  meta["report"]["ssthk"] = 0;
-  weft::db::PutOptions o;
-  o.source_name = data("woven_strips.k");
-  s.put("thin", woven_recipe(), woven_text(), meta, o);
+  put_woven(s, "thin", 0);
   put_woven(s, "legacy");
   // Same setting (blank fields at their defaults): accepted.
   int ssthk = -1;
@@ -95,11 +91,7 @@ TEST(LayerSsthk, a_master_deck_stating_another_ssthk_is_refused_naming_both_plac
 TEST(LayerSsthk, an_exported_layer_imports_again_with_its_ssthk) {
   const std::string dir = scratch();
   LayerStore s(dir + "/l.db", plugins(), true);
-  nlohmann::json meta = woven_meta();
-  meta["report"]["ssthk"] = 0;
-  weft::db::PutOptions o;
-  o.source_name = data("woven_strips.k");
-  s.put("thin", woven_recipe(), woven_text(), meta, o);
+  put_woven(s, "thin", 0);
   const std::string text = s.export_include("thin");
   nlohmann::json bare = woven_meta();
   bare["report"].erase("ssthk");
