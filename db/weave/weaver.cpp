@@ -673,11 +673,47 @@ WovenLayer weave(const std::string& recipe_toml, const std::string& recipe_name,
   // Measured with the thickness the layer's contact takes under its SSTHK (contact_geometry):
   // under SSTHK 0 the actual thickness would find every crossing 0.1 mm deep and push the
   // yarns apart.
+  // Under SSTHK 0 that thickness depends on the geometry (0.4 x each quad's shortest edge),
+  // and the layer's contact takes it from the coordinates the layer is written with, that is
+  // after the nodes were moved. Removed against the caps of the relaxed geometry, as the weaver
+  // did, a move that shortens an edge thins its quad's contact and one that lengthens it
+  // thickens it: the 2 x 2 strip of tests/fabric (4 elements per pitch) was written with 32
+  // nodes up to 3.1e-7 m inside their partners (caps changed by up to 5e-7 m), which its
+  // contact pushed out at t = 0 with energy nothing had stored (the tension run stopped on the
+  // energy check at cycle 53), while the report said max_penetration 0. So the caps are made
+  // again from the moved geometry and what they find is moved out again, until the layer as
+  // written has no penetration under its own contact (each round's moves are about 0.4 x the
+  // last's edge changes: 2 to 3 rounds). Under SSTHK 1 the thickness does not depend on the
+  // geometry: one round, as before.
   PatchGeometry cgeo = contact_geometry(P.geo, r.ssthk);
   const double pen_woven = max_penetration(cgeo);
-  int moved = 0;
-  const double pushed = remove_penetrations(cgeo, moved);
+  const std::vector<double> x_relaxed = P.geo.x;
+  int moved = 0, removal_rounds = 1;
+  double pushed = remove_penetrations(cgeo, moved);
   P.geo.x = cgeo.x;
+  if (r.ssthk == 0) {
+    constexpr int kRemovalRounds = 10;
+    for (; removal_rounds < kRemovalRounds; ++removal_rounds) {
+      cgeo = contact_geometry(P.geo, r.ssthk);
+      if (!(max_penetration(cgeo) > 0.0)) break;
+      int moved_now = 0;
+      remove_penetrations(cgeo, moved_now);
+      P.geo.x = cgeo.x;
+    }
+    cgeo = contact_geometry(P.geo, r.ssthk);  // the caps of the layer as written (the report's max_penetration)
+    // Moved nodes and the largest move, over all rounds.
+    moved = 0;
+    pushed = 0.0;
+    for (int i = 0; i < nn; ++i) {
+      double d2 = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const double d = P.geo.x[3 * i + k] - x_relaxed[3 * i + k];
+        d2 += d * d;
+      }
+      if (d2 > 0.0) ++moved;
+      pushed = std::max(pushed, std::sqrt(d2));
+    }
+  }
   double axial_sum[2] = {0, 0}, relaxed_sum[2] = {0, 0};
   int axial_n[2] = {0, 0};
   for (int q = 0; q < nq; ++q) {
@@ -934,6 +970,7 @@ WovenLayer weave(const std::string& recipe_toml, const std::string& recipe_name,
       {"max_penetration_relaxed", pen_woven},
       {"penetration_nodes_moved", moved},
       {"penetration_largest_move", pushed},
+      {"penetration_removal_rounds", removal_rounds},
       {"mean_axial_stress_written", {axial_n[0] ? written_sum[0] / axial_n[0] : 0.0, axial_n[1] ? written_sum[1] / axial_n[1] : 0.0}},
       {"membrane", {{"thickness", t_m}, {"density", rho_m}, {"E", e_m}, {"G", g_m}, {"elements", mquads.size()}}},
       {"patch_nodes", nn},

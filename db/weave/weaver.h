@@ -48,7 +48,10 @@ struct WovenLayer {
 //   2: weft shells and the membrane beyond the weft ends numbered with edge 1-2 along the fibres.
 //   3: the recipe's [contact] ssthk (default 0, LS-DYNA's) is the weave's *CONTROL_CONTACT SSTHK
 //      and the layer's; until 2 every layer was woven under SSTHK 1, whatever its recipe says.
-inline constexpr int kWeaverVersion = 3;
+//   4: under SSTHK 0 the initial penetrations are removed against the contact thickness of the
+//      geometry as written (the 0.4 x edge caps made again after each removal, weaver.cpp), so
+//      the layer starts with no penetration under its own contact; SSTHK 1 layers unchanged.
+inline constexpr int kWeaverVersion = 4;
 
 // The *CONTROL_CONTACT SSTHK a stored layer was woven under and is made for, from its report
 // ("ssthk", written since weaver version 3). A report without it is of a layer woven before the

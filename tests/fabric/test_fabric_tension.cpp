@@ -13,9 +13,11 @@ namespace wf = weft::fabric;
 using weft::testing::plugins;
 
 namespace {
-// Woven and pulled under SSTHK 1 (the actual strip thickness), as measured when the test was
-// written. Under the recipe default SSTHK 0 this strip's tension run stops at cycle 53 on the
-// energy check (contact 1 made energy, part yarn_nofail): not looked into yet (issue 11).
+// Woven and pulled under the recipe default SSTHK 0 (LS-DYNA's). Until weaver version 4 this
+// strip's run stopped at cycle 53 on the energy check (contact 1 made energy): the weaver had
+// removed its initial penetrations against the 0.4 x edge caps of the geometry before the
+// removal moved the nodes, so it started with 32 nodes up to 3.1e-7 m deep under its own
+// contact (tests/weave/test_weave_rest.cpp); the test was pinned to SSTHK 1 meanwhile.
 const char* kStrip = R"(
 [layer]
 name = "strip_2x2"
@@ -30,7 +32,6 @@ failure_strain = 0.04
 [contact]
 sfs = 0.1
 friction = 0.2
-ssthk = 1
 [membrane]
 extent = 0.004
 [relax]
@@ -54,6 +55,12 @@ TEST(Tension, strip_decrimps_then_fails_above_the_yarn_failure_strain) {
   EXPECT_GT(r.sigma_over_e_at_failure, 0.03);
   EXPECT_LT(r.sigma_over_e_at_failure, 0.0405);
   EXPECT_LT(r.max_ke_over_ie, 0.05);
+  // The run ends by its own stop after the first failure, not by the energy check, and keeps
+  // its energy balance (weaver version 3 under SSTHK 0: stopped at cycle 53, error 0.48). The
+  // largest error, 0.015, comes after the first failure, as the broken warp snaps back through
+  // the contact (the same strip stopped 4 samples of 400 after it, weft-layers tension: 6e-4).
+  EXPECT_TRUE(r.note.empty()) << r.note;
+  EXPECT_LT(r.energy_error_max, 0.03);
   // De-crimping: at half the crimp the yarn strain is a small fraction of the elongation.
   const wf::TensionPoint* half = nullptr;
   for (const auto& p : r.curve)

@@ -4,3 +4,6 @@ weft_add_test(NAME test_weave LABEL weave SOURCES ${CMAKE_CURRENT_LIST_DIR}/test
 weft_add_test(NAME test_weave_stall LABEL weave SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_weave_stall.cpp LIBS weft-weave)
 # The recipe's [contact] ssthk: the SSTHK a layer is woven under (issue 11), about 1 s.
 weft_add_test(NAME test_weave_ssthk LABEL weave SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_weave_ssthk.cpp LIBS weft-weave)
+# A layer woven under SSTHK 0 starts at rest under its own contact (no initial penetration left
+# by caps made before the removal moved the nodes; issue 11), about 1 s.
+weft_add_test(NAME test_weave_rest LABEL weave SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_weave_rest.cpp LIBS weft-weave)
