@@ -36,6 +36,16 @@ $#  endtim    endcyc     dtmin    endeng    endmas
 *CONTROL_TIMESTEP
 $#  dtinit    tssfac      isdo    tslimt     dt2ms      lctm     erode     ms1st
        0.0       0.9         0       0.0    &dt2ms         0         0
+$ The layer's yarn-yarn single surface contact under LS-DYNA's default SSTHK 0, as the layer is
+$ woven (the recipes' [contact] ssthk, default 0; ../single_layer.k states the same card): a
+$ strip's contact thickness is at most 0.4 x its shortest edge. Stated here so that the deck
+$ says what it runs; weft refuses it if the layer's own *CONTROL_CONTACT differs. Card 1 at
+$ LS-DYNA's defaults.
+*CONTROL_CONTACT
+$#  slsfac    rwpnal    islchk    shlthk    penopt    thkchg     orien    enmass
+       0.1       0.0         1         0         1         0         1         0
+$#  usrstr    usrfrc     nsbcs    interm     xpene     ssthk      ecdt   tiedprj
+         0         0         0         0       0.0         0         0         0
 $
 $ ---------------------------------------------------------------------- output
 $ States every 1 us: the fabric deflection zi/zp is read from them (tools/post/single_layer.cpp).
