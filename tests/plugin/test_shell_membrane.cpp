@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <functional>
@@ -982,6 +984,83 @@ TEST(ShellMembrane, pack_kernel_reports_the_first_inverted_element_in_block_orde
       EXPECT_EQ(g->bad, bad) << "scalar " << scalar;
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Frozen bits. The scalar kernel (WEFT_MEMBRANE_SCALAR=1) and the lane packs are one template
+// (membrane_pack.h) instantiated for double and for a 4-lane vector, so the pack test above
+// shows that the lanes lower to the scalar operations, but no longer that the arithmetic is
+// what it was: a product regrouped or a sum reordered in the template changes both paths alike.
+// These hashes of every output array after a fixed run were recorded from the two separate
+// kernels of 6e18b2e; any change of a result bit fails here, so a change of the arithmetic
+// must be deliberate (and the hash re-recorded, saying why). Only +, -, *, / and sqrt are
+// involved (no spin correction: AOPT 0; constant thickness: no exp; the stiffness hourglass
+// turns by cos(0), sin(0)), all correctly rounded in IEEE 754, and the inputs come from
+// mt19937's raw integers (fixed by the standard), so the bits do not depend on the libm or
+// the standard library.
+uint64_t fnv_mix(uint64_t h, const std::vector<double>& a) {
+  for (double d : a) {
+    uint64_t u;
+    std::memcpy(&u, &d, sizeof u);
+    for (int k = 0; k < 8; ++k) {
+      h ^= (u >> (8 * k)) & 0xffu;
+      h *= 0x100000001b3ull;
+    }
+  }
+  return h;
+}
+
+uint64_t frozen_run_hash(int ihq, bool scalar, int32_t aopt = 0, int istupd = 0) {
+  std::mt19937 rng(4242u);
+  auto u = [&rng]() { return static_cast<double>(rng()) * 0x1p-31 - 1.0; };  // exact, [-1, 1)
+  const double sq[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  RandomMesh mesh;
+  const int n = 23;  // five whole packs and a tail of three
+  for (int e = 0; e < n; ++e) {
+    for (int a = 0; a < 4; ++a) {
+      mesh.nodes.push_back(3.0 * e + sq[a][0] + 0.3 * u());
+      mesh.nodes.push_back(sq[a][1] + 0.3 * u());
+      mesh.nodes.push_back(0.1 * u());
+    }
+    const int32_t b = 4 * e;
+    if (e % 7 == 3)
+      mesh.conn.insert(mesh.conn.end(), {b, b + 1, b + 2, b + 2});
+    else
+      mesh.conn.insert(mesh.conn.end(), {b, b + 1, b + 2, b + 3});
+  }
+  auto m = yarn();
+  m->aopt = aopt;
+  const auto cfg = make_config(m->info(), {{"T1", kT}, {"ISTUPD", istupd}}, {{"IHQ", ihq}});
+  auto g = make_group(scalar, m, cfg, mesh);
+  if (g->init() != weft::Status::ok) return 0;
+  g->alive[9] = 0;
+  const double dt = 2e-8;
+  for (int c = 0; c < 12; ++c) {
+    const double step = c == 0 ? 0.0 : dt;
+    for (double& vi : g->v) vi = 200.0 * u();
+    if (g->cycle(step) != weft::Status::ok) return 0;
+    for (size_t i = 0; i < g->x.size(); ++i) g->x[i] += step * g->v[i];
+  }
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (const auto* a : {&g->force, &g->stress, &g->estate, &g->sdt, &g->ie, &g->he})
+    h = fnv_mix(h, *a);
+  return h;
+}
+
+TEST(ShellMembrane, kernel_results_are_the_frozen_bits_of_the_separate_kernels) {
+  for (const bool scalar : {true, false}) {
+    SCOPED_TRACE(scalar ? "scalar" : "packs");
+    EXPECT_EQ(frozen_run_hash(1, scalar), 0x3e2c901a97108d25ull);  // viscous hourglass
+    EXPECT_EQ(frozen_run_hash(5, scalar), 0x525be4f4dbf419e7ull);  // stiffness hourglass
+  }
+  // The hash sees a change in the last bit of any one output (so the test can fail).
+  std::vector<double> a = {1.0, 2.0}, b = a;
+  b[1] = std::nextafter(b[1], 3.0);
+  EXPECT_NE(fnv_mix(0xcbf29ce484222325ull, a), fnv_mix(0xcbf29ce484222325ull, b));
 }
 
 }  // namespace

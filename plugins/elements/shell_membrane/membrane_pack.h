@@ -1,33 +1,32 @@
 #pragma once
-// Lane packs of the membrane kernel: the per-element arithmetic of shell_frame.h's make_frame,
-// of the strain increment and of the spin correction written once per lane of a pack of W
-// elements ([component][lane] arrays, every statement a loop over the lanes), so that the
-// compiler runs W elements per SIMD instruction set. Each lane performs the scalar kernel's
-// operations in the scalar kernel's order (same association of every sum and product, no
-// fused multiply-add: the plugins are built without -ffp-contract=fast targets that have
-// FMA), and sqrt and division are correctly rounded in SIMD as in scalar code, so a lane's
-// result is the scalar kernel's to the bit (tests/plugin/test_shell_membrane.cpp compares
-// the two on random distorted quadrilaterals and triangles). atan2, cos and sin stay libm
+// The membrane kernel's per-element arithmetic written once, as templates over the value type:
+// T = double runs one element (the scalar kernel, WEFT_MEMBRANE_SCALAR=1, and the elements
+// that do not fill a pack), T = Lanes<W> runs W elements side by side, one per lane of a GCC
+// vector, so that the compiler issues one SIMD instruction for W elements. The vector
+// operators act lane by lane with the scalar operation, in the order the text gives (same
+// association of every sum and product; no fused multiply-add: the plugins are built without
+// -ffp-contract=fast targets that have FMA), and sqrt and division are correctly rounded in
+// SIMD as in scalar code, so every lane holds the bits the double instantiation gives for its
+// element: results do not depend on the pack an element falls into (tests/plugin/
+// test_shell_membrane.cpp compares the two paths, and compares both with frozen bits, since a
+// regrouping in this one text would change both alike). atan2, cos, sin and exp stay libm
 // calls per lane: their vector forms round differently.
 #include <cmath>
+#include <cstring>
 
 #include "../common/shell_frame.h"
 
 namespace weft::shell {
-
-template <int W>
-struct FrameW {
-  double e1[3][W], e2[3][W], e3[3][W];
-  double xl[4][W], yl[4][W];
-  double bx[4][W], by[4][W];
-  double area[W];
-};
 
 /// W doubles as one GCC vector: +, -, *, / per lane, lowered to the SIMD width the target has
 /// (two SSE2 instructions per operation on a 4-lane vector of the baseline x86-64).
 /// (An attribute on an alias template is dropped by GCC: one specialisation per width.)
 template <int W>
 struct LanesOf;
+template <>
+struct LanesOf<1> {
+  typedef double type;  // one lane: the scalar kernel
+};
 template <>
 struct LanesOf<2> {
   typedef double type __attribute__((vector_size(16)));
@@ -43,87 +42,129 @@ struct LanesOf<8> {
 template <int W>
 using Lanes = typename LanesOf<W>::type;
 
-template <int W>
-inline Lanes<W> lanes_sqrt(Lanes<W> a) {
-  Lanes<W> r;
-  for (int l = 0; l < W; ++l) r[l] = __builtin_sqrt(a[l]);  // sqrtpd with -fno-math-errno
+/// kLanes<T> consecutive doubles as one value.
+template <class T>
+inline T load_lanes(const double* p) {
+  T r;
+  std::memcpy(&r, p, sizeof(T));
   return r;
 }
 
-template <int W>
-inline Lanes<W> dot3v(const Lanes<W>* a, const Lanes<W>* b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+/// One lane of a frame as a scalar Frame (kept per element for pass 3).
+template <class T>
+inline void lane_frame(const FrameT<T>& f, int l, Frame& o) {
+  for (int i = 0; i < 3; ++i) {
+    o.e1[i] = lane(f.e1[i], l);
+    o.e2[i] = lane(f.e2[i], l);
+    o.e3[i] = lane(f.e3[i], l);
+  }
+  for (int a = 0; a < 4; ++a) {
+    o.xl[a] = lane(f.xl[a], l);
+    o.yl[a] = lane(f.yl[a], l);
+    o.bx[a] = lane(f.bx[a], l);
+    o.by[a] = lane(f.by[a], l);
+  }
+  o.area = lane(f.area, l);
+}
+/// The inverse: element l of the pack takes the scalar frame o.
+template <class T>
+inline void set_lane_frame(FrameT<T>& f, int l, const Frame& o) {
+  for (int i = 0; i < 3; ++i) {
+    set_lane(f.e1[i], l, o.e1[i]);
+    set_lane(f.e2[i], l, o.e2[i]);
+    set_lane(f.e3[i], l, o.e3[i]);
+  }
+  for (int a = 0; a < 4; ++a) {
+    set_lane(f.xl[a], l, o.xl[a]);
+    set_lane(f.yl[a], l, o.yl[a]);
+    set_lane(f.bx[a], l, o.bx[a]);
+    set_lane(f.by[a], l, o.by[a]);
+  }
+  set_lane(f.area, l, o.area);
 }
 
-/// make_frame for W lanes: x[3 a + i][lane]; ok[lane] = 0 where make_frame returns false, 1
-/// elsewhere. The statements of make_frame, on lane vectors.
-template <int W>
-inline void make_frames(const double (&xa)[12][W], FrameW<W>& f, double (&ok)[W]) {
-  using V = Lanes<W>;
-  V x[12];
-  for (int k = 0; k < 12; ++k) __builtin_memcpy(&x[k], xa[k], sizeof(V));
-  V d13[3], d24[3], r12[3];
-  for (int i = 0; i < 3; ++i) {
-    d13[i] = x[6 + i] - x[i];
-    d24[i] = x[9 + i] - x[3 + i];
-    r12[i] = x[3 + i] - x[i];
-  }
-  const V nrm[3] = {d13[1] * d24[2] - d13[2] * d24[1], d13[2] * d24[0] - d13[0] * d24[2],
-                    d13[0] * d24[1] - d13[1] * d24[0]};
-  const V nl = lanes_sqrt<W>(dot3v<W>(nrm, nrm));
-  V e3[3], e1[3], e2[3];
-  for (int i = 0; i < 3; ++i) e3[i] = nrm[i] / nl;
-  const V r3 = dot3v<W>(r12, e3);
-  for (int i = 0; i < 3; ++i) e1[i] = r12[i] - r3 * e3[i];
-  const V l1 = lanes_sqrt<W>(dot3v<W>(e1, e1));
-  for (int i = 0; i < 3; ++i) e1[i] /= l1;
-  e2[0] = e3[1] * e1[2] - e3[2] * e1[1];
-  e2[1] = e3[2] * e1[0] - e3[0] * e1[2];
-  e2[2] = e3[0] * e1[1] - e3[1] * e1[0];
-  V X[4], Y[4];
+/// Membrane strain increment over dt in the frame at x^n (engineering shear in de3): the rate
+/// on the mid-step frame fh from the velocities v[3 a + i], turned into the frame fn,
+/// D_n = M D_h M^T with M_ab = e^n_a . e^h_b.
+template <class T>
+inline void strain_increment(const FrameT<T>& fh, const FrameT<T>& fn, const T* v, double dt,
+                             T& de0, T& de1, T& de3) {
+  T d11 = T{}, d22 = T{}, d12 = T{};
   for (int a = 0; a < 4; ++a) {
-    const V r[3] = {x[3 * a] - x[0], x[3 * a + 1] - x[1], x[3 * a + 2] - x[2]};
-    X[a] = dot3v<W>(r, e1);
-    Y[a] = dot3v<W>(r, e2);
+    const T vx = dot3t(v + 3 * a, fh.e1), vy = dot3t(v + 3 * a, fh.e2);
+    d11 += fh.bx[a] * vx;
+    d22 += fh.by[a] * vy;
+    d12 += fh.by[a] * vx + fh.bx[a] * vy;
   }
-  const V area = 0.5 * ((X[2] - X[0]) * (Y[3] - Y[1]) + (X[1] - X[3]) * (Y[2] - Y[0]));
-  auto put = [](double* d, V s) { __builtin_memcpy(d, &s, sizeof(V)); };
-  for (int i = 0; i < 3; ++i) {
-    put(f.e1[i], e1[i]);
-    put(f.e2[i], e2[i]);
-    put(f.e3[i], e3[i]);
-  }
-  for (int a = 0; a < 4; ++a) {
-    put(f.xl[a], X[a]);
-    put(f.yl[a], Y[a]);
-  }
-  put(f.area, area);
-  put(f.bx[0], Y[1] - Y[3]);
-  put(f.bx[1], Y[2] - Y[0]);
-  put(f.bx[2], Y[3] - Y[1]);
-  put(f.bx[3], Y[0] - Y[2]);
-  put(f.by[0], X[3] - X[1]);
-  put(f.by[1], X[0] - X[2]);
-  put(f.by[2], X[1] - X[3]);
-  put(f.by[3], X[2] - X[0]);
-  for (int l = 0; l < W; ++l) ok[l] = nl[l] > 0.0 && l1[l] > 0.0 && area[l] > 0.0 ? 1.0 : 0.0;
+  const T inv2a = 1.0 / (2.0 * fh.area);
+  d11 *= inv2a;
+  d22 *= inv2a;
+  d12 *= 0.5 * inv2a;
+  const T m11 = dot3t(fn.e1, fh.e1), m12 = dot3t(fn.e1, fh.e2);
+  const T m21 = dot3t(fn.e2, fh.e1), m22 = dot3t(fn.e2, fh.e2);
+  const T dn11 = m11 * m11 * d11 + 2.0 * m11 * m12 * d12 + m12 * m12 * d22;
+  const T dn22 = m21 * m21 * d11 + 2.0 * m21 * m22 * d12 + m22 * m22 * d22;
+  const T dn12 = m11 * m21 * d11 + (m11 * m22 + m12 * m21) * d12 + m12 * m22 * d22;
+  de0 = dn11 * dt;
+  de1 = dn22 * dt;
+  de3 = 2.0 * dn12 * dt;
 }
 
-/// One lane of a pack frame as a scalar Frame (what pass 3 of the kernel reads).
-template <int W>
-inline void lane_frame(const FrameW<W>& f, int l, Frame& o) {
-  for (int i = 0; i < 3; ++i) {
-    o.e1[i] = f.e1[i][l];
-    o.e2[i] = f.e2[i][l];
-    o.e3[i] = f.e3[i][l];
-  }
-  for (int a = 0; a < 4; ++a) {
-    o.xl[a] = f.xl[a][l];
-    o.yl[a] = f.yl[a][l];
-    o.bx[a] = f.bx[a][l];
-    o.by[a] = f.by[a][l];
-  }
-  o.area = f.area[l];
+/// Arguments (sy, sx) of the in-plane angle atan2(sy, sx) by which the stress components,
+/// written in the frame at x^{n-1} (fp), must turn to be written in the frame at x^n (fn) when
+/// the stress follows the material spin: the 2x2 block of P = F_n^T Q F_{n-1}, Q the
+/// Hughes-Winget rotation of the mid-step spin. The spin comes from the membrane velocity
+/// gradient on the mid-step frame fh; the normal fibre is taken to turn with the surface (no
+/// transverse shear), which gives the out-of-plane spin components.
+template <class T>
+inline void spin_args(const FrameT<T>& fp, const FrameT<T>& fh, const FrameT<T>& fn,
+                      const T* v, double dt, T& sy, T& sx) {
+  const T inv2a = 1.0 / (2.0 * fh.area);
+  T l[3][2] = {{T{}, T{}}, {T{}, T{}}, {T{}, T{}}};  // dv_i/dx_beta in the mid-step frame
+  const T* eh[3] = {fh.e1, fh.e2, fh.e3};
+  for (int a = 0; a < 4; ++a)
+    for (int i = 0; i < 3; ++i) {
+      const T vi = dot3t(v + 3 * a, eh[i]);
+      l[i][0] += fh.bx[a] * vi * inv2a;
+      l[i][1] += fh.by[a] * vi * inv2a;
+    }
+  // A = W dt / 2 with W_12 = (L_12 - L_21)/2, W_13 = -L_31, W_23 = -L_32.
+  T am[3][3];
+  for (auto& r : am)
+    for (auto& c : r) c = T{};
+  am[0][1] = 0.25 * dt * (l[0][1] - l[1][0]);
+  am[0][2] = -0.5 * dt * l[2][0];
+  am[1][2] = -0.5 * dt * l[2][1];
+  am[1][0] = -am[0][1];
+  am[2][0] = -am[0][2];
+  am[2][1] = -am[1][2];
+  const T w2 = am[0][1] * am[0][1] + am[0][2] * am[0][2] + am[1][2] * am[1][2];
+  T q[3][3];  // Q = I + 2 (A + A^2) / (1 + |w|^2), the Cayley form of Hughes-Winget
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      T a2 = T{};
+      for (int k = 0; k < 3; ++k) a2 += am[i][k] * am[k][j];
+      q[i][j] = (i == j ? 1.0 : 0.0) + 2.0 * (am[i][j] + a2) / (1.0 + w2);
+    }
+  const T* en[2] = {fn.e1, fn.e2};
+  const T* ep[2] = {fp.e1, fp.e2};
+  T m1[2][3], m2[3][2];
+  for (int i = 0; i < 3; ++i)
+    for (int al = 0; al < 2; ++al) {
+      m1[al][i] = dot3t(en[al], eh[i]);
+      m2[i][al] = dot3t(eh[i], ep[al]);
+    }
+  T p[2][2];
+  for (int al = 0; al < 2; ++al)
+    for (int be = 0; be < 2; ++be) {
+      T acc = T{};
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) acc += m1[al][i] * q[i][j] * m2[j][be];
+      p[al][be] = acc;
+    }
+  // Nearest rotation of the 2x2 block (it is one exactly unless the plane warps).
+  sy = p[1][0] - p[0][1];
+  sx = p[0][0] + p[1][1];
 }
 
 }  // namespace weft::shell

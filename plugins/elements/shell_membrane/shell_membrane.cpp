@@ -282,10 +282,13 @@ class ShellMembrane final : public weft::Element {
     return packs_ ? run<kPack>(b) : run<1>(b);
   }
 
-  /// W = 1: the scalar kernel (the reference of the pack tests, WEFT_MEMBRANE_SCALAR=1);
-  /// W = kPack: pass 1 (frames, strain increment, spin) in lane packs of W elements.
+  /// W = 1: the scalar kernel (WEFT_MEMBRANE_SCALAR=1); W = kPack: pass 1 (frames, strain
+  /// increment, spin) and pass 3 of whole packs of live quadrilaterals in lane packs of W
+  /// elements. Both are the same templates (pass1, pass3, membrane_pack.h), instantiated for
+  /// double and for Lanes<W>.
   template <int W>
   Status run(ElementBlock& b) const {
+    using T = weft::shell::Lanes<W>;
     const int32_t n = b.n;
     const double dt = b.dt;
     double* deps = b.scratch;
@@ -307,71 +310,9 @@ class ShellMembrane final : public weft::Element {
 
     // Pass 1: membrane strain increment in the frame at x^n; scratch only (an inverted
     // element leaves the persistent arrays untouched).
-    if constexpr (W > 1) {
-      for (int32_t e0 = 0; e0 < n; e0 += W) {
-        const Status ps = pass1_pack<W>(b, e0, std::min<int32_t>(W, n - e0), alive, frames.data());
-        if (ps != Status::ok) return ps;
-      }
-    } else
-    for (int32_t e = 0; e < n; ++e) {
-      double* de = deps + 6 * e;
-      const double* sig = b.stress + 6 * e;
-      const double* st = b.elem_state + kStateSize * e;
-      for (int k = 0; k < 6; ++k) {
-        de[k] = 0.0;
-        sig_old[6 * e + k] = sig[k];
-      }
-      angle[e] = st[kStAngle];
-      if (!alive[e]) continue;
-      const int32_t* cn = b.conn + kNpe * e;
-      double x[12], xh[12], v[12];
-      for (int a = 0; a < kNpe; ++a)
-        for (int i = 0; i < 3; ++i) {
-          x[3 * a + i] = b.nodes.x[3 * cn[a] + i];
-          v[3 * a + i] = b.nodes.v[3 * cn[a] + i];
-          xh[3 * a + i] = x[3 * a + i] - 0.5 * dt * v[3 * a + i];
-        }
-      Frame fh{};
-      Frame& fn = frames[e];
-      if (!make_frame(xh, fh) || !make_frame(x, fn)) {
-        b.bad_index = e;
-        return Status::inverted;
-      }
-      geo[kScGeo * e] = fh.area;
-      geo[kScGeo * e + 1] = 0.0;
-      double d11 = 0.0, d22 = 0.0, d12 = 0.0;
-      for (int a = 0; a < kNpe; ++a) {
-        const double vx = dot3(v + 3 * a, fh.e1), vy = dot3(v + 3 * a, fh.e2);
-        d11 += fh.bx[a] * vx;
-        d22 += fh.by[a] * vy;
-        d12 += fh.by[a] * vx + fh.bx[a] * vy;
-      }
-      const double inv2a = 1.0 / (2.0 * fh.area);
-      d11 *= inv2a;
-      d22 *= inv2a;
-      d12 *= 0.5 * inv2a;
-      // Mid-step frame -> frame at x^n: D_n = M D_h M^T, M_ab = e^n_a . e^h_b.
-      const double m11 = dot3(fn.e1, fh.e1), m12 = dot3(fn.e1, fh.e2);
-      const double m21 = dot3(fn.e2, fh.e1), m22 = dot3(fn.e2, fh.e2);
-      const double dn11 = m11 * m11 * d11 + 2.0 * m11 * m12 * d12 + m12 * m12 * d22;
-      const double dn22 = m21 * m21 * d11 + 2.0 * m21 * m22 * d12 + m22 * m22 * d22;
-      const double dn12 = m11 * m21 * d11 + (m11 * m22 + m12 * m21) * d12 + m12 * m22 * d22;
-      de[0] = dn11 * dt;
-      de[1] = dn22 * dt;
-      de[3] = 2.0 * dn12 * dt;  // engineering shear
-
-      if (spin_correct_ && dt > 0.0) {
-        double xp[12];
-        for (int k = 0; k < 12; ++k) xp[k] = x[k] - dt * v[k];
-        Frame fp{};
-        if (!make_frame(xp, fp)) {
-          b.bad_index = e;
-          return Status::inverted;
-        }
-        const double theta = spin_angle(fp, fh, fn, v, dt);
-        geo[kScGeo * e + 1] = theta;
-        rotate_in_plane(sig_old + 6 * e, theta);
-      }
+    for (int32_t e0 = 0; e0 < n; e0 += W) {
+      const Status ps = pass1<T>(b, e0, std::min<int32_t>(W, n - e0), alive, frames.data());
+      if (ps != Status::ok) return ps;
     }
 
     // Pass 2: the whole block through the material (plane stress: it returns deps_zz).
@@ -400,14 +341,14 @@ class ShellMembrane final : public weft::Element {
         for (int l = 0; whole && l < W; ++l)
           whole = alive[e + l] && b.conn[kNpe * (e + l) + 3] != b.conn[kNpe * (e + l) + 2];
         if (whole) {
-          pass3_pack<W>(b, e, frames.data(), deps, sig_old, snd, geo);
+          pass3<T>(b, e, false, frames.data(), deps, sig_old, snd, geo);
           e += W - 1;
           continue;
         }
       }
-      double* f = b.force + 3 * kNpe * e;
-      for (int k = 0; k < 3 * kNpe; ++k) f[k] = 0.0;
       if (!alive[e]) {
+        double* f = b.force + 3 * kNpe * e;
+        for (int k = 0; k < 3 * kNpe; ++k) f[k] = 0.0;
         // Eroded by its material in this call (pass 1 gave it a strain increment; one dead
         // before has de = 0): its force of the last cycle moved the nodes over this step, so
         // the internal energy gets that step's work of the stress ending at zero, as hex8
@@ -424,102 +365,8 @@ class ShellMembrane final : public weft::Element {
         b.stable_dt[e] = std::numeric_limits<double>::infinity();
         continue;
       }
-      const int32_t* cn = b.conn + kNpe * e;
-      const bool tri = cn[3] == cn[2];
-      double x[12], v[12];
-      for (int a = 0; a < kNpe; ++a)
-        for (int i = 0; i < 3; ++i) {
-          x[3 * a + i] = b.nodes.x[3 * cn[a] + i];
-          v[3 * a + i] = b.nodes.v[3 * cn[a] + i];
-        }
-      const Frame& fr = frames[e];  // made in pass 1 at these coordinates
-      double* st = b.elem_state + kStateSize * e;
-      const double* de = deps + 6 * e;
-      const double t_old = st[kStT];
-      // ISTUPD 1: true-strain thickness update; 0: the thickness strain changes only the
-      // stress state (plane stress), not the section.
-      const double t_new = update_thickness_ ? t_old * std::exp(de[2]) : t_old;
-      st[kStT] = t_new;
-
-      const double* s = b.stress + 6 * e;
-      const double* so = sig_old + 6 * e;
-      double w = 0.0;
-      for (int k = 0; k < 6; ++k) w += 0.5 * (so[k] + s[k]) * de[k];
-      const double t_mid = update_thickness_ ? t_old * std::exp(0.5 * de[2]) : t_old;
-      b.internal_energy[e] += w * geo[kScGeo * e] * t_mid;
-
-      // f_a = B_a^T sigma t A with B = b/(2A): the area cancels.
-      double fl[4][2];
-      for (int a = 0; a < kNpe; ++a) {
-        fl[a][0] = 0.5 * t_new * (fr.bx[a] * s[0] + fr.by[a] * s[3]);
-        fl[a][1] = 0.5 * t_new * (fr.bx[a] * s[3] + fr.by[a] * s[1]);
-      }
-
-      const double mscale = b.mass_scale ? b.mass_scale[e] : 1.0;
-      double c = snd[e];
-      if (!(c > 0.0) || !std::isfinite(c)) c = c0_;
-      if (!tri && qm_ > 0.0) {
-        // Membrane hourglass mode h = (1,-1,1,-1), made orthogonal to linear fields:
-        // gamma_a = h_a - (h.x) dN_a/dx - (h.y) dN_a/dy (Belytschko-Tsay 1984 eq. 31;
-        // Flanagan-Belytschko 1981).
-        constexpr double h[4] = {1.0, -1.0, 1.0, -1.0};
-        double hx = 0.0, hy = 0.0;
-        for (int a = 0; a < kNpe; ++a) {
-          hx += h[a] * fr.xl[a];
-          hy += h[a] * fr.yl[a];
-        }
-        const double inv2a = 1.0 / (2.0 * fr.area);
-        double gam[4], qx = 0.0, qy = 0.0;
-        for (int a = 0; a < kNpe; ++a) {
-          gam[a] = h[a] - (hx * fr.bx[a] + hy * fr.by[a]) * inv2a;
-          qx += gam[a] * dot3(v + 3 * a, fr.e1);
-          qy += gam[a] * dot3(v + 3 * a, fr.e2);
-        }
-        double rx, ry, ehg;
-        if (!stiffness_hg_) {
-          // Viscous: QM rho c t sqrt(A) / 4, the solid's QM rho c V^(2/3) / 4 with the
-          // membrane's cross-section t sqrt(A); density multiplier m: rho c -> sqrt(m) rho c.
-          const double cv = qm_ * rho_ * std::sqrt(mscale) * c * t_new * std::sqrt(fr.area) / 4.0;
-          rx = cv * qx;
-          ry = cv * qy;
-          // Trapezoidal work of the previous and the new resistance (kept in kStHgX/Y): the
-          // resistance at cycle n acts over (x^{n+1} - x^{n-1})/2, so booking it against the
-          // old velocity alone overstates the dissipation of high-frequency content.
-          ehg = 0.5 * ((st[kStHgX] + rx) * qx + (st[kStHgY] + ry) * qy) * dt;
-          st[kStHgX] = rx;
-          st[kStHgY] = ry;
-        } else {
-          // Stiffness: k = QM E t A (B.B) / 8 (Belytschko-Tsay 1984 membrane form),
-          // accumulated in the corotational frame; trapezoidal work.
-          double b2 = 0.0;
-          for (int a = 0; a < kNpe; ++a) b2 += fr.bx[a] * fr.bx[a] + fr.by[a] * fr.by[a];
-          const double kh = qm_ * youngs_ * t_new * b2 / (32.0 * fr.area);
-          // The stored mode forces turn with the stress (same spin correction).
-          const double th = geo[kScGeo * e + 1];
-          const double ox = std::cos(th) * st[kStHgX] - std::sin(th) * st[kStHgY];
-          const double oy = std::sin(th) * st[kStHgX] + std::cos(th) * st[kStHgY];
-          rx = ox + kh * qx * dt;
-          ry = oy + kh * qy * dt;
-          ehg = 0.5 * ((ox + rx) * qx + (oy + ry) * qy) * dt;
-          st[kStHgX] = rx;
-          st[kStHgY] = ry;
-        }
-        for (int a = 0; a < kNpe; ++a) {
-          fl[a][0] += gam[a] * rx;
-          fl[a][1] += gam[a] * ry;
-        }
-        b.hourglass_energy[e] += ehg;
-      }
-      if (tri) {
-        // The repeated node: its share belongs to node 3; keep slot 4 empty.
-        fl[2][0] += fl[3][0];
-        fl[2][1] += fl[3][1];
-        fl[3][0] = fl[3][1] = 0.0;
-      }
-      for (int a = 0; a < kNpe; ++a)
-        for (int i = 0; i < 3; ++i) f[3 * a + i] = fl[a][0] * fr.e1[i] + fl[a][1] * fr.e2[i];
-
-      b.stable_dt[e] = char_length(x, fr.area, tri) / c;  // unscaled: the core applies sqrt(m)
+      const bool tri = b.conn[kNpe * e + 3] == b.conn[kNpe * e + 2];
+      pass3<double>(b, e, tri, frames.data(), deps, sig_old, snd, geo);
     }
     return Status::ok;
   }
@@ -541,13 +388,13 @@ class ShellMembrane final : public weft::Element {
  private:
   static constexpr int kPack = 4;
 
-  /// Pass 1 for the elements e0 .. e0 + nl - 1 (nl <= W) as one lane pack: the scalar loop's
-  /// statements per lane, in its order (membrane_pack.h). Lanes past nl and dead elements run
-  /// on a unit square at rest and are discarded. The first failing element in block order is
-  /// reported, as by the scalar loop.
-  template <int W>
-  Status pass1_pack(ElementBlock& b, int32_t e0, int nl, const uint8_t* alive,
-                    Frame* frames) const {
+  /// Pass 1 for the elements e0 .. e0 + nl - 1 (nl <= kLanes<T>) as one pack (T = double: one
+  /// element). Lanes past nl and dead elements run on a unit square at rest and are
+  /// discarded. The first failing element in block order is reported.
+  template <class T>
+  Status pass1(ElementBlock& b, int32_t e0, int nl, const uint8_t* alive, Frame* frames) const {
+    constexpr int W = weft::shell::kLanes<T>;
+    using weft::shell::load_lanes;
     const int32_t n = b.n;
     const double dt = b.dt;
     double* deps = b.scratch;
@@ -566,84 +413,63 @@ class ShellMembrane final : public weft::Element {
       }
       angle[e] = b.elem_state[kStateSize * e + kStAngle];
     }
-    alignas(64) double x[12][W], v[12][W], xh[12][W];
+    if (W == 1 && !act[0]) return Status::ok;  // nothing to discard
+    alignas(64) double xa[12][W], va[12][W];
     constexpr double kSquare[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
     for (int l = 0; l < W; ++l) {
       if (act[l]) {
         const int32_t* cn = b.conn + kNpe * (e0 + l);
         for (int a = 0; a < kNpe; ++a)
           for (int i = 0; i < 3; ++i) {
-            x[3 * a + i][l] = b.nodes.x[3 * cn[a] + i];
-            v[3 * a + i][l] = b.nodes.v[3 * cn[a] + i];
+            xa[3 * a + i][l] = b.nodes.x[3 * cn[a] + i];
+            va[3 * a + i][l] = b.nodes.v[3 * cn[a] + i];
           }
       } else {
         for (int k = 0; k < 12; ++k) {
-          x[k][l] = kSquare[k];
-          v[k][l] = 0.0;
+          xa[k][l] = kSquare[k];
+          va[k][l] = 0.0;
         }
       }
     }
-    for (int k = 0; k < 12; ++k)
-      for (int l = 0; l < W; ++l) xh[k][l] = x[k][l] - 0.5 * dt * v[k][l];
-    alignas(64) weft::shell::FrameW<W> fh, fn, fp;
+    T x[12], v[12], xh[12];
+    for (int k = 0; k < 12; ++k) {
+      x[k] = load_lanes<T>(xa[k]);
+      v[k] = load_lanes<T>(va[k]);
+      xh[k] = x[k] - 0.5 * dt * v[k];
+    }
+    weft::shell::FrameT<T> fh, fn, fp;
     double okh[W], okn[W], okp[W];
-    weft::shell::make_frames(xh, fh, okh);
-    weft::shell::make_frames(x, fn, okn);
+    weft::shell::make_frame_t(xh, fh, okh);
+    weft::shell::make_frame_t(x, fn, okn);
     const bool spin = spin_correct_ && dt > 0.0;
     if (spin) {
-      alignas(64) double xp[12][W];
-      for (int k = 0; k < 12; ++k)
-        for (int l = 0; l < W; ++l) xp[k][l] = x[k][l] - dt * v[k][l];
-      weft::shell::make_frames(xp, fp, okp);
+      T xp[12];
+      for (int k = 0; k < 12; ++k) xp[k] = x[k] - dt * v[k];
+      weft::shell::make_frame_t(xp, fp, okp);
     }
     for (int l = 0; l < W; ++l)
       if (act[l] && (okh[l] == 0.0 || okn[l] == 0.0 || (spin && okp[l] == 0.0))) {
         b.bad_index = e0 + l;
         return Status::inverted;
       }
-    // Strain rate in the mid-step frame, turned into the frame at x^n (scalar loop's order).
-    double de0[W], de1[W], de3[W];
-    for (int l = 0; l < W; ++l) {
-      double d11 = 0.0, d22 = 0.0, d12 = 0.0;
-      for (int a = 0; a < kNpe; ++a) {
-        const double vx = v[3 * a][l] * fh.e1[0][l] + v[3 * a + 1][l] * fh.e1[1][l] +
-                          v[3 * a + 2][l] * fh.e1[2][l];
-        const double vy = v[3 * a][l] * fh.e2[0][l] + v[3 * a + 1][l] * fh.e2[1][l] +
-                          v[3 * a + 2][l] * fh.e2[2][l];
-        d11 += fh.bx[a][l] * vx;
-        d22 += fh.by[a][l] * vy;
-        d12 += fh.by[a][l] * vx + fh.bx[a][l] * vy;
-      }
-      const double inv2a = 1.0 / (2.0 * fh.area[l]);
-      d11 *= inv2a;
-      d22 *= inv2a;
-      d12 *= 0.5 * inv2a;
-      auto dotl = [&](const double (&p)[3][W], const double (&q)[3][W]) {
-        return p[0][l] * q[0][l] + p[1][l] * q[1][l] + p[2][l] * q[2][l];
-      };
-      const double m11 = dotl(fn.e1, fh.e1), m12 = dotl(fn.e1, fh.e2);
-      const double m21 = dotl(fn.e2, fh.e1), m22 = dotl(fn.e2, fh.e2);
-      const double dn11 = m11 * m11 * d11 + 2.0 * m11 * m12 * d12 + m12 * m12 * d22;
-      const double dn22 = m21 * m21 * d11 + 2.0 * m21 * m22 * d12 + m22 * m22 * d22;
-      const double dn12 = m11 * m21 * d11 + (m11 * m22 + m12 * m21) * d12 + m12 * m22 * d22;
-      de0[l] = dn11 * dt;
-      de1[l] = dn22 * dt;
-      de3[l] = 2.0 * dn12 * dt;
-    }
-    weft::shell::Lanes<W> sy{}, sx{};
-    if (spin) spin_args_lanes<W>(fp, fh, fn, v, dt, sy, sx);
+    // Strain rate in the mid-step frame, turned into the frame at x^n.
+    T de0, de1, de3;
+    weft::shell::strain_increment(fh, fn, v, dt, de0, de1, de3);
+    T sy{}, sx{};
+    if (spin) weft::shell::spin_args(fp, fh, fn, v, dt, sy, sx);
     for (int l = 0; l < W; ++l) {
       if (!act[l]) continue;
       const int32_t e = e0 + l;
       weft::shell::lane_frame(fn, l, frames[e]);
       double* de = deps + 6 * e;
-      de[0] = de0[l];
-      de[1] = de1[l];
-      de[3] = de3[l];
-      geo[kScGeo * e] = fh.area[l];
+      de[0] = weft::shell::lane(de0, l);
+      de[1] = weft::shell::lane(de1, l);
+      de[3] = weft::shell::lane(de3, l);  // engineering shear
+      geo[kScGeo * e] = weft::shell::lane(fh.area, l);
       geo[kScGeo * e + 1] = 0.0;
       if (spin) {
-        const double theta = std::atan2(sy[l], sx[l]);
+        const double theta =
+            std::atan2(weft::shell::lane(sy, l), weft::shell::lane(sx, l));
         geo[kScGeo * e + 1] = theta;
         rotate_in_plane(sig_old + 6 * e, theta);
       }
@@ -651,98 +477,106 @@ class ShellMembrane final : public weft::Element {
     return Status::ok;
   }
 
-  /// Pass 3 for W live quadrilaterals e0 .. e0 + W - 1: the scalar loop's statements on lane
-  /// vectors, in its order (exp, cos, sin per lane from libm).
-  template <int W>
-  void pass3_pack(ElementBlock& b, int32_t e0, const Frame* frames, const double* deps,
-                  const double* sig_old, const double* snd, const double* geo) const {
-    using V = weft::shell::Lanes<W>;
+  /// Pass 3 for the live elements e0 .. e0 + kLanes<T> - 1 (T = double: one element, which
+  /// may be a triangle; a pack holds quadrilaterals only): thickness, forces, hourglass,
+  /// energies, stable step (exp, cos, sin per lane from libm).
+  template <class T>
+  void pass3(ElementBlock& b, int32_t e0, bool tri, const Frame* frames, const double* deps,
+             const double* sig_old, const double* snd, const double* geo) const {
+    constexpr int W = weft::shell::kLanes<T>;
+    using weft::shell::lane;
+    using weft::shell::set_lane;
     const double dt = b.dt;
-    V x[12], v[12];
+    T x[12], v[12];
     for (int l = 0; l < W; ++l) {
       const int32_t* cn = b.conn + kNpe * (e0 + l);
       for (int a = 0; a < kNpe; ++a)
         for (int i = 0; i < 3; ++i) {
-          x[3 * a + i][l] = b.nodes.x[3 * cn[a] + i];
-          v[3 * a + i][l] = b.nodes.v[3 * cn[a] + i];
+          set_lane(x[3 * a + i], l, b.nodes.x[3 * cn[a] + i]);
+          set_lane(v[3 * a + i], l, b.nodes.v[3 * cn[a] + i]);
         }
     }
-    V e1[3], e2[3], xl[4], yl[4], bx[4], by[4], area;
-    V de[6], so[6], s[6], t_old, t_new, t_mid, geo0, hgx, hgy, ms, c;
+    weft::shell::FrameT<T> fr;
+    T de[6], so[6], s[6], t_old, t_new, t_mid, geo0, hgx, hgy, ms, c;
     for (int l = 0; l < W; ++l) {
       const int32_t e = e0 + l;
-      const Frame& fr = frames[e];
-      for (int i = 0; i < 3; ++i) {
-        e1[i][l] = fr.e1[i];
-        e2[i][l] = fr.e2[i];
-      }
-      for (int a = 0; a < 4; ++a) {
-        xl[a][l] = fr.xl[a];
-        yl[a][l] = fr.yl[a];
-        bx[a][l] = fr.bx[a];
-        by[a][l] = fr.by[a];
-      }
-      area[l] = fr.area;
+      weft::shell::set_lane_frame(fr, l, frames[e]);  // made in pass 1 at these coordinates
       double* st = b.elem_state + kStateSize * e;
       for (int k = 0; k < 6; ++k) {
-        de[k][l] = deps[6 * e + k];
-        so[k][l] = sig_old[6 * e + k];
-        s[k][l] = b.stress[6 * e + k];
+        set_lane(de[k], l, deps[6 * e + k]);
+        set_lane(so[k], l, sig_old[6 * e + k]);
+        set_lane(s[k], l, b.stress[6 * e + k]);
       }
-      t_old[l] = st[kStT];
-      t_new[l] = update_thickness_ ? t_old[l] * std::exp(de[2][l]) : t_old[l];
-      t_mid[l] = update_thickness_ ? t_old[l] * std::exp(0.5 * de[2][l]) : t_old[l];
-      st[kStT] = t_new[l];
-      geo0[l] = geo[kScGeo * e];
-      hgx[l] = st[kStHgX];
-      hgy[l] = st[kStHgY];
-      ms[l] = b.mass_scale ? b.mass_scale[e] : 1.0;
+      // ISTUPD 1: true-strain thickness update; 0: the thickness strain changes only the
+      // stress state (plane stress), not the section.
+      const double to = st[kStT], d2 = deps[6 * e + 2];
+      const double tn = update_thickness_ ? to * std::exp(d2) : to;
+      set_lane(t_old, l, to);
+      set_lane(t_new, l, tn);
+      set_lane(t_mid, l, update_thickness_ ? to * std::exp(0.5 * d2) : to);
+      st[kStT] = tn;
+      set_lane(geo0, l, geo[kScGeo * e]);
+      set_lane(hgx, l, st[kStHgX]);
+      set_lane(hgy, l, st[kStHgY]);
+      set_lane(ms, l, b.mass_scale ? b.mass_scale[e] : 1.0);
       double cl = snd[e];
       if (!(cl > 0.0) || !std::isfinite(cl)) cl = c0_;
-      c[l] = cl;
+      set_lane(c, l, cl);
     }
-    const V zero = V{} * 0.0;
-    V w = zero;
+    T w = T{};
     for (int k = 0; k < 6; ++k) w += 0.5 * (so[k] + s[k]) * de[k];
-    const V die = w * geo0 * t_mid;
-    V fl[4][2];
+    const T die = w * geo0 * t_mid;
+    // f_a = B_a^T sigma t A with B = b/(2A): the area cancels.
+    T fl[4][2];
     for (int a = 0; a < kNpe; ++a) {
-      fl[a][0] = 0.5 * t_new * (bx[a] * s[0] + by[a] * s[3]);
-      fl[a][1] = 0.5 * t_new * (bx[a] * s[3] + by[a] * s[1]);
+      fl[a][0] = 0.5 * t_new * (fr.bx[a] * s[0] + fr.by[a] * s[3]);
+      fl[a][1] = 0.5 * t_new * (fr.bx[a] * s[3] + fr.by[a] * s[1]);
     }
-    V ehg = zero, rx = zero, ry = zero;
-    if (qm_ > 0.0) {
+    const bool hg = !tri && qm_ > 0.0;
+    T ehg = T{}, rx = T{}, ry = T{};
+    if (hg) {
+      // Membrane hourglass mode h = (1,-1,1,-1), made orthogonal to linear fields:
+      // gamma_a = h_a - (h.x) dN_a/dx - (h.y) dN_a/dy (Belytschko-Tsay 1984 eq. 31;
+      // Flanagan-Belytschko 1981).
       constexpr double h[4] = {1.0, -1.0, 1.0, -1.0};
-      V hx = zero, hy = zero;
+      T hx = T{}, hy = T{};
       for (int a = 0; a < kNpe; ++a) {
-        hx += h[a] * xl[a];
-        hy += h[a] * yl[a];
+        hx += h[a] * fr.xl[a];
+        hy += h[a] * fr.yl[a];
       }
-      const V inv2a = 1.0 / (2.0 * area);
-      V gam[4], qx = zero, qy = zero;
+      const T inv2a = 1.0 / (2.0 * fr.area);
+      T gam[4], qx = T{}, qy = T{};
       for (int a = 0; a < kNpe; ++a) {
-        gam[a] = h[a] - (hx * bx[a] + hy * by[a]) * inv2a;
-        qx += gam[a] * (v[3 * a] * e1[0] + v[3 * a + 1] * e1[1] + v[3 * a + 2] * e1[2]);
-        qy += gam[a] * (v[3 * a] * e2[0] + v[3 * a + 1] * e2[1] + v[3 * a + 2] * e2[2]);
+        gam[a] = h[a] - (hx * fr.bx[a] + hy * fr.by[a]) * inv2a;
+        qx += gam[a] * weft::shell::dot3t(v + 3 * a, fr.e1);
+        qy += gam[a] * weft::shell::dot3t(v + 3 * a, fr.e2);
       }
       if (!stiffness_hg_) {
-        const V cv = qm_ * rho_ * weft::shell::lanes_sqrt<W>(ms) * c * t_new *
-                     weft::shell::lanes_sqrt<W>(area) / 4.0;
+        // Viscous: QM rho c t sqrt(A) / 4, the solid's QM rho c V^(2/3) / 4 with the
+        // membrane's cross-section t sqrt(A); density multiplier m: rho c -> sqrt(m) rho c.
+        const T cv = qm_ * rho_ * weft::shell::lanes_sqrt(ms) * c * t_new *
+                     weft::shell::lanes_sqrt(fr.area) / 4.0;
         rx = cv * qx;
         ry = cv * qy;
+        // Trapezoidal work of the previous and the new resistance (kept in kStHgX/Y): the
+        // resistance at cycle n acts over (x^{n+1} - x^{n-1})/2, so booking it against the
+        // old velocity alone overstates the dissipation of high-frequency content.
         ehg = 0.5 * ((hgx + rx) * qx + (hgy + ry) * qy) * dt;
       } else {
-        V b2 = zero;
-        for (int a = 0; a < kNpe; ++a) b2 += bx[a] * bx[a] + by[a] * by[a];
-        const V kh = qm_ * youngs_ * t_new * b2 / (32.0 * area);
-        V ct, sn;
+        // Stiffness: k = QM E t A (B.B) / 8 (Belytschko-Tsay 1984 membrane form),
+        // accumulated in the corotational frame; trapezoidal work.
+        T b2 = T{};
+        for (int a = 0; a < kNpe; ++a) b2 += fr.bx[a] * fr.bx[a] + fr.by[a] * fr.by[a];
+        const T kh = qm_ * youngs_ * t_new * b2 / (32.0 * fr.area);
+        // The stored mode forces turn with the stress (same spin correction).
+        T ct, sn;
         for (int l = 0; l < W; ++l) {
           const double th = geo[kScGeo * (e0 + l) + 1];
-          ct[l] = std::cos(th);
-          sn[l] = std::sin(th);
+          set_lane(ct, l, std::cos(th));
+          set_lane(sn, l, std::sin(th));
         }
-        const V ox = ct * hgx - sn * hgy;
-        const V oy = sn * hgx + ct * hgy;
+        const T ox = ct * hgx - sn * hgy;
+        const T oy = sn * hgx + ct * hgy;
         rx = ox + kh * qx * dt;
         ry = oy + kh * qy * dt;
         ehg = 0.5 * ((ox + rx) * qx + (oy + ry) * qy) * dt;
@@ -752,159 +586,44 @@ class ShellMembrane final : public weft::Element {
         fl[a][1] += gam[a] * ry;
       }
     }
-    // Characteristic length of the quadrilateral: area / longest side (char_length).
-    V l2[4];
+    if (tri) {
+      // The repeated node: its share belongs to node 3; keep slot 4 empty.
+      fl[2][0] += fl[3][0];
+      fl[2][1] += fl[3][1];
+      fl[3][0] = fl[3][1] = T{};
+    }
+    // Characteristic length (LS-DYNA ISDO = 0): area / longest side for quadrilaterals,
+    // 2 area / longest side for triangles (char_length, in its order).
+    T l2[4];
     for (int a = 0; a < 4; ++a) {
-      const int bnode = (a + 1) % 4;
-      V d[3];
+      const int bnode = (tri && a == 2) ? 0 : (a + 1) % 4;  // triangle: edges 1-2, 2-3, 3-1
+      T d[3];
       for (int i = 0; i < 3; ++i) d[i] = x[3 * bnode + i] - x[3 * a + i];
       l2[a] = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     }
-    V m2;
-    for (int l = 0; l < W; ++l) m2[l] = std::max({l2[0][l], l2[1][l], l2[2][l], l2[3][l]});
-    const V sdt = area / weft::shell::lanes_sqrt<W>(m2) / c;
+    T m2;
+    for (int l = 0; l < W; ++l)
+      set_lane(m2, l,
+               tri ? std::max({lane(l2[0], l), lane(l2[1], l), lane(l2[2], l)})
+                   : std::max({lane(l2[0], l), lane(l2[1], l), lane(l2[2], l), lane(l2[3], l)}));
+    const T lm = weft::shell::lanes_sqrt(m2);
+    // Unscaled: the core applies sqrt(m).
+    const T sdt = (tri ? 2.0 * fr.area / lm : fr.area / lm) / c;
     for (int l = 0; l < W; ++l) {
       const int32_t e = e0 + l;
-      b.internal_energy[e] += die[l];
-      if (qm_ > 0.0) {
+      b.internal_energy[e] += lane(die, l);
+      if (hg) {
         double* st = b.elem_state + kStateSize * e;
-        st[kStHgX] = rx[l];
-        st[kStHgY] = ry[l];
-        b.hourglass_energy[e] += ehg[l];
+        st[kStHgX] = lane(rx, l);
+        st[kStHgY] = lane(ry, l);
+        b.hourglass_energy[e] += lane(ehg, l);
       }
       double* f = b.force + 3 * kNpe * e;
       for (int a = 0; a < kNpe; ++a)
-        for (int i = 0; i < 3; ++i) f[3 * a + i] = fl[a][0][l] * e1[i][l] + fl[a][1][l] * e2[i][l];
-      b.stable_dt[e] = sdt[l];
-    }
-  }
-
-  /// spin_args for a pack: its statements on lane vectors (membrane_pack.h).
-  template <int W>
-  static void spin_args_lanes(const weft::shell::FrameW<W>& fp, const weft::shell::FrameW<W>& fh,
-                              const weft::shell::FrameW<W>& fn, const double (&va)[12][W],
-                              double dt, weft::shell::Lanes<W>& sy, weft::shell::Lanes<W>& sx) {
-    using V = weft::shell::Lanes<W>;
-    auto ld = [](const double* p) {
-      V r;
-      __builtin_memcpy(&r, p, sizeof(V));
-      return r;
-    };
-    V v[12];
-    for (int k = 0; k < 12; ++k) v[k] = ld(va[k]);
-    V eh[3][3], en[2][3], ep[2][3];
-    for (int i = 0; i < 3; ++i) {
-      eh[0][i] = ld(fh.e1[i]);
-      eh[1][i] = ld(fh.e2[i]);
-      eh[2][i] = ld(fh.e3[i]);
-      en[0][i] = ld(fn.e1[i]);
-      en[1][i] = ld(fn.e2[i]);
-      ep[0][i] = ld(fp.e1[i]);
-      ep[1][i] = ld(fp.e2[i]);
-    }
-    const V inv2a = 1.0 / (2.0 * ld(fh.area));
-    const V zero = V{} * 0.0;
-    V l[3][2] = {{zero, zero}, {zero, zero}, {zero, zero}};
-    for (int a = 0; a < kNpe; ++a) {
-      const V bx = ld(fh.bx[a]), by = ld(fh.by[a]);
-      for (int i = 0; i < 3; ++i) {
-        const V vi = v[3 * a] * eh[i][0] + v[3 * a + 1] * eh[i][1] + v[3 * a + 2] * eh[i][2];
-        l[i][0] += bx * vi * inv2a;
-        l[i][1] += by * vi * inv2a;
-      }
-    }
-    V am[3][3];
-    for (auto& r : am)
-      for (auto& c : r) c = zero;
-    am[0][1] = 0.25 * dt * (l[0][1] - l[1][0]);
-    am[0][2] = -0.5 * dt * l[2][0];
-    am[1][2] = -0.5 * dt * l[2][1];
-    am[1][0] = -am[0][1];
-    am[2][0] = -am[0][2];
-    am[2][1] = -am[1][2];
-    const V w2 = am[0][1] * am[0][1] + am[0][2] * am[0][2] + am[1][2] * am[1][2];
-    V q[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        V a2 = zero;
-        for (int k = 0; k < 3; ++k) a2 += am[i][k] * am[k][j];
-        q[i][j] = (i == j ? 1.0 : 0.0) + 2.0 * (am[i][j] + a2) / (1.0 + w2);
-      }
-    V m1[2][3], m2[3][2];
-    for (int i = 0; i < 3; ++i)
-      for (int al = 0; al < 2; ++al) {
-        m1[al][i] = en[al][0] * eh[i][0] + en[al][1] * eh[i][1] + en[al][2] * eh[i][2];
-        m2[i][al] = eh[i][0] * ep[al][0] + eh[i][1] * ep[al][1] + eh[i][2] * ep[al][2];
-      }
-    V p[2][2];
-    for (int al = 0; al < 2; ++al)
-      for (int be = 0; be < 2; ++be) {
-        V acc = zero;
         for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j) acc += m1[al][i] * q[i][j] * m2[j][be];
-        p[al][be] = acc;
-      }
-    sy = p[1][0] - p[0][1];
-    sx = p[0][0] + p[1][1];
-  }
-
-  /// In-plane angle by which the stress components, written in the frame at x^{n-1}, must turn
-  /// to be written in the frame at x^n when the stress follows the material spin: the 2x2
-  /// block of P = F_n^T Q F_{n-1}, Q the Hughes-Winget rotation of the mid-step spin. The
-  /// spin comes from the membrane velocity gradient; the normal fibre is taken to turn with the
-  /// surface (no transverse shear), which gives the out-of-plane spin components.
-  static void spin_args(const Frame& fp, const Frame& fh, const Frame& fn, const double* v,
-                        double dt, double& sy, double& sx) {
-    const double inv2a = 1.0 / (2.0 * fh.area);
-    double l[3][2] = {{0, 0}, {0, 0}, {0, 0}};  // dv_i/dx_beta in the mid-step frame
-    const double* eh[3] = {fh.e1, fh.e2, fh.e3};
-    for (int a = 0; a < kNpe; ++a)
-      for (int i = 0; i < 3; ++i) {
-        const double vi = dot3(v + 3 * a, eh[i]);
-        l[i][0] += fh.bx[a] * vi * inv2a;
-        l[i][1] += fh.by[a] * vi * inv2a;
-      }
-    // A = W dt / 2 with W_12 = (L_12 - L_21)/2, W_13 = -L_31, W_23 = -L_32.
-    double am[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-    am[0][1] = 0.25 * dt * (l[0][1] - l[1][0]);
-    am[0][2] = -0.5 * dt * l[2][0];
-    am[1][2] = -0.5 * dt * l[2][1];
-    am[1][0] = -am[0][1];
-    am[2][0] = -am[0][2];
-    am[2][1] = -am[1][2];
-    const double w2 = am[0][1] * am[0][1] + am[0][2] * am[0][2] + am[1][2] * am[1][2];
-    double q[3][3];  // Q = I + 2 (A + A^2) / (1 + |w|^2), the Cayley form of Hughes-Winget
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        double a2 = 0.0;
-        for (int k = 0; k < 3; ++k) a2 += am[i][k] * am[k][j];
-        q[i][j] = (i == j ? 1.0 : 0.0) + 2.0 * (am[i][j] + a2) / (1.0 + w2);
-      }
-    const double* en[2] = {fn.e1, fn.e2};
-    const double* ep[2] = {fp.e1, fp.e2};
-    double m1[2][3], m2[3][2];
-    for (int i = 0; i < 3; ++i)
-      for (int al = 0; al < 2; ++al) {
-        m1[al][i] = dot3(en[al], eh[i]);
-        m2[i][al] = dot3(eh[i], ep[al]);
-      }
-    double p[2][2];
-    for (int al = 0; al < 2; ++al)
-      for (int be = 0; be < 2; ++be) {
-        double acc = 0.0;
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j) acc += m1[al][i] * q[i][j] * m2[j][be];
-        p[al][be] = acc;
-      }
-    // Nearest rotation of the 2x2 block (it is one exactly unless the plane warps).
-    sy = p[1][0] - p[0][1];
-    sx = p[0][0] + p[1][1];
-  }
-  static double spin_angle(const Frame& fp, const Frame& fh, const Frame& fn, const double* v,
-                           double dt) {
-    double sy, sx;
-    spin_args(fp, fh, fn, v, dt, sy, sx);
-    return std::atan2(sy, sx);
+          f[3 * a + i] = lane(fl[a][0], l) * lane(fr.e1[i], l) + lane(fl[a][1], l) * lane(fr.e2[i], l);
+      b.stable_dt[e] = lane(sdt, l);
+    }
   }
 
   /// sigma' = R sigma R^T for the in-plane components, R the rotation by theta; the
