@@ -2758,6 +2758,7 @@ CriticalStep Solver::critical_step(const CriticalStepOptions& o) const {
     std::vector<double> x, v, w, force, moment, fnode[2], mnode[2];
     std::vector<std::vector<double>> stress, mat_state, elem_state, sdt, ie, hge, scratch;
     std::vector<std::vector<uint8_t>> alive;
+    bool alive_changed = true;  // a perturbed state eroded an element: restore alive
   };
   auto w = std::make_shared<Work>();
   w->force.assign(I.elem_force.size(), 0.0);
@@ -2782,15 +2783,23 @@ CriticalStep Solver::critical_step(const CriticalStepOptions& o) const {
       w->w.assign(3 * I.nn, 0.0);
       for (int64_t j = 0; j < 3 * I.nn; ++j) w->w[j] = d[3 * I.nn + j] / tau;
     }
+    const bool restore_alive = w->alive_changed;
+    w->alive_changed = false;
     for (size_t gi = 0; gi < I.groups.size(); ++gi) {
       Group& g = I.groups[gi];
+      // Back to the reference state before each evaluation: the kernels read the stress, the
+      // material history and their element state. Not the energies: kernels only add to them
+      // (no force depends on them), so the copies start from the reference once and then hold
+      // sums nobody reads. alive only changes where a perturbation erodes an element (the
+      // figures are then flagged below): restored after such a change only. No zeroed
+      // scratch either: kernels write it before they read it (element.h), as in the cycle.
       w->stress[gi] = g.stress;
       w->mat_state[gi] = g.mat_state;
       w->elem_state[gi] = g.elem_state;
-      w->ie[gi] = g.ie;
-      w->hge[gi] = g.hge;
-      w->alive[gi] = g.alive;
-      w->sdt[gi].assign(g.n, 0.0);
+      if (w->ie[gi].size() != g.ie.size()) w->ie[gi] = g.ie;
+      if (w->hge[gi].size() != g.hge.size()) w->hge[gi] = g.hge;
+      if (restore_alive || w->alive[gi].size() != g.alive.size()) w->alive[gi] = g.alive;
+      if (w->sdt[gi].size() != static_cast<size_t>(g.n)) w->sdt[gi].assign(g.n, 0.0);
       if (g.minfo.rigid) continue;  // rigid elements have no modes of their own
       const int64_t bs = I.opt.block_size;
       const int64_t nblocks = (g.n + bs - 1) / bs;
@@ -2798,8 +2807,8 @@ CriticalStep Solver::critical_step(const CriticalStepOptions& o) const {
       // small models it is run on in tests.
       for (int64_t blk = 0; blk < nblocks; ++blk) {
         const int64_t s = blk * bs, c = std::min(bs, g.n - s);
-        // One block of zeroed scratch, as each block had from the group-wide array before.
-        w->scratch[gi].assign(static_cast<size_t>(c) * g.traits.scratch_size, 0.0);
+        const size_t need = static_cast<size_t>(c) * g.traits.scratch_size;
+        if (w->scratch[gi].size() < need) w->scratch[gi].assign(need, 0.0);
         ElementBlock b;
         b.n = static_cast<int32_t>(c);
         b.conn = g.conn.data() + s * g.npe;
@@ -2822,7 +2831,10 @@ CriticalStep Solver::critical_step(const CriticalStepOptions& o) const {
       }
       // Elements that a perturbation killed (erosion) would make the difference meaningless.
       for (int64_t e = 0; e < g.n; ++e)
-        if (g.alive[e] && !w->alive[gi][e]) *share_ok = false;
+        if (g.alive[e] && !w->alive[gi][e]) {
+          *share_ok = false;
+          w->alive_changed = true;
+        }
     }
   };
 
