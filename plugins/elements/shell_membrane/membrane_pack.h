@@ -9,8 +9,8 @@
 // SIMD as in scalar code, so every lane holds the bits the double instantiation gives for its
 // element: results do not depend on the pack an element falls into (tests/plugin/
 // test_shell_membrane.cpp compares the two paths, and compares both with frozen bits, since a
-// regrouping in this one text would change both alike). atan2, cos, sin and exp stay libm
-// calls per lane: their vector forms round differently.
+// regrouping in this one text would change both alike). exp stays a libm
+// call per lane: its vector forms round differently.
 #include <cmath>
 #include <cstring>
 

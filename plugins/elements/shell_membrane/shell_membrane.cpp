@@ -62,8 +62,8 @@ constexpr int kStHgY = 4;    // hourglass stiffness force, local y
 constexpr int kStateSize = 5;
 
 // Scratch: deps[6n], sig_old[6n], sound speed[n], material angle[n], alive fallback[n], then
-// per element the mid-step area and the spin-correction angle of this step.
-constexpr int kScGeo = 2;
+// per element the mid-step area and the cosine and sine of the spin-correction angle.
+constexpr int kScGeo = 3;
 constexpr int kScratchSize = 6 + 6 + 1 + 1 + 1 + kScGeo;
 
 using weft::shell::Frame;
@@ -296,7 +296,7 @@ class ShellMembrane final : public weft::Element {
     double* snd = sig_old + 6 * n;
     double* angle = snd + n;
     double* fallback_alive = angle + n;
-    double* geo = fallback_alive + n;  // [kScGeo * n]: mid-step area, spin angle
+    double* geo = fallback_alive + n;  // [kScGeo * n]: mid-step area, spin cos, spin sin
     uint8_t* alive = b.alive;
     if (!alive) {
       alive = reinterpret_cast<uint8_t*>(fallback_alive);
@@ -455,8 +455,24 @@ class ShellMembrane final : public weft::Element {
     // Strain rate in the mid-step frame, turned into the frame at x^n.
     T de0, de1, de3;
     weft::shell::strain_increment(fh, fn, v, dt, de0, de1, de3);
-    T sy{}, sx{};
-    if (spin) weft::shell::spin_args(fp, fh, fn, v, dt, sy, sx);
+    // The spin angle theta = atan2(sy, sx) enters only through cos theta = sx / r and
+    // sin theta = sy / r (r = |(sx, sy)|): formed so, in lanes, in place of atan2, cos and sin
+    // per element in libm (5 % of a membrane run). The same rotation; the bits differ from
+    // cos(atan2(sy, sx)) in the last place. r = 0 (no spin information): no turn, as
+    // atan2(0, 0) = 0 gave.
+    T cs{}, sn{};
+    if (spin) {
+      T sy{}, sx{};
+      weft::shell::spin_args(fp, fh, fn, v, dt, sy, sx);
+      const T r = weft::shell::lanes_sqrt(sx * sx + sy * sy);
+      cs = sx / r;
+      sn = sy / r;
+      for (int l = 0; l < W; ++l)
+        if (weft::shell::lane(r, l) == 0.0) {
+          weft::shell::set_lane(cs, l, 1.0);
+          weft::shell::set_lane(sn, l, 0.0);
+        }
+    }
     for (int l = 0; l < W; ++l) {
       if (!act[l]) continue;
       const int32_t e = e0 + l;
@@ -466,12 +482,13 @@ class ShellMembrane final : public weft::Element {
       de[1] = weft::shell::lane(de1, l);
       de[3] = weft::shell::lane(de3, l);  // engineering shear
       geo[kScGeo * e] = weft::shell::lane(fh.area, l);
-      geo[kScGeo * e + 1] = 0.0;
+      geo[kScGeo * e + 1] = 1.0;
+      geo[kScGeo * e + 2] = 0.0;
       if (spin) {
-        const double theta =
-            std::atan2(weft::shell::lane(sy, l), weft::shell::lane(sx, l));
-        geo[kScGeo * e + 1] = theta;
-        rotate_in_plane(sig_old + 6 * e, theta);
+        const double c = weft::shell::lane(cs, l), s = weft::shell::lane(sn, l);
+        geo[kScGeo * e + 1] = c;
+        geo[kScGeo * e + 2] = s;
+        rotate_in_plane(sig_old + 6 * e, c, s);
       }
     }
     return Status::ok;
@@ -479,7 +496,7 @@ class ShellMembrane final : public weft::Element {
 
   /// Pass 3 for the live elements e0 .. e0 + kLanes<T> - 1 (T = double: one element, which
   /// may be a triangle; a pack holds quadrilaterals only): thickness, forces, hourglass,
-  /// energies, stable step (exp, cos, sin per lane from libm).
+  /// energies, stable step (exp per lane from libm).
   template <class T>
   void pass3(ElementBlock& b, int32_t e0, bool tri, const Frame* frames, const double* deps,
              const double* sig_old, const double* snd, const double* geo) const {
@@ -571,9 +588,8 @@ class ShellMembrane final : public weft::Element {
         // The stored mode forces turn with the stress (same spin correction).
         T ct, sn;
         for (int l = 0; l < W; ++l) {
-          const double th = geo[kScGeo * (e0 + l) + 1];
-          set_lane(ct, l, std::cos(th));
-          set_lane(sn, l, std::sin(th));
+          set_lane(ct, l, geo[kScGeo * (e0 + l) + 1]);
+          set_lane(sn, l, geo[kScGeo * (e0 + l) + 2]);
         }
         const T ox = ct * hgx - sn * hgy;
         const T oy = sn * hgx + ct * hgy;
@@ -626,10 +642,9 @@ class ShellMembrane final : public weft::Element {
     }
   }
 
-  /// sigma' = R sigma R^T for the in-plane components, R the rotation by theta; the
-  /// transverse pair (zx, yz) turns as a vector.
-  static void rotate_in_plane(double* s, double theta) {
-    const double c = std::cos(theta), sn = std::sin(theta);
+  /// sigma' = R sigma R^T for the in-plane components, R the rotation by theta (c = cos theta,
+  /// sn = sin theta); the transverse pair (zx, yz) turns as a vector.
+  static void rotate_in_plane(double* s, double c, double sn) {
     const double xx = s[0], yy = s[1], xy = s[3], yz = s[4], zx = s[5];
     s[0] = c * c * xx - 2.0 * c * sn * xy + sn * sn * yy;
     s[1] = sn * sn * xx + 2.0 * c * sn * xy + c * c * yy;
