@@ -403,25 +403,3 @@ TEST(CriticalStep, accept_ratio_gives_the_two_call_figures_in_one_call) {
     EXPECT_GT(one.dt_critical, 0.0);
   }
 }
-
-// test_each_step (the run's global step check): the Ritz pair is tested after every Lanczos
-// step, so the run stops where the top pair has converged, with fewer applications than a full
-// Krylov space, and gives the full space's figure within the tolerance.
-TEST(CriticalStep, test_each_step_stops_at_the_tolerance) {
-  const weft::LinearisedModel lm = spring_chain(200, 1e6, 2.0, 0.5);
-  weft::CriticalStepOptions co;
-  co.lanczos_steps = 60;
-  co.restarts = 0;
-  co.tolerance = 1e-3;
-  co.damped_only = true;
-  co.fixed_point_steps = 1;
-  const weft::CriticalStep full = weft::estimate_critical_step(lm, 1e-3, co);
-  co.test_each_step = true;
-  const weft::CriticalStep each = weft::estimate_critical_step(lm, 1e-3, co);
-  std::printf("full space: %d applications, residual %.2e; tested each step: %d, %.2e\n",
-              full.iterations, full.residual, each.iterations, each.residual);
-  EXPECT_TRUE(each.converged);
-  EXPECT_LT(each.residual, co.tolerance);
-  EXPECT_LT(each.iterations, full.iterations);
-  EXPECT_NEAR(each.dt_critical, full.dt_critical, 1e-3 * full.dt_critical);
-}

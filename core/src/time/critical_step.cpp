@@ -67,28 +67,6 @@ TopPair lanczos_top(const Normalised& op, double tau, Eigen::VectorXd z0,
       for (int pass = 0; pass < 2; ++pass)
         w -= q.leftCols(k + 1) * (q.leftCols(k + 1).transpose() * w);
       beta[k] = w.norm();
-      // The convergence test after every step (a (k+1)-square tridiagonal eigenproblem, cheap
-      // next to an application): the run stops at the tolerance instead of finishing the
-      // Krylov space; its Ritz pair is the one the full test would see at this dimension.
-      if (o.test_each_step && k + 1 < m && k >= 1) {
-        const int kk = k + 1;
-        Eigen::MatrixXd t = Eigen::MatrixXd::Zero(kk, kk);
-        for (int i = 0; i < kk; ++i) {
-          t(i, i) = alpha[i];
-          if (i + 1 < kk) t(i, i + 1) = t(i + 1, i) = beta[i];
-        }
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(t);
-        const double theta = es.eigenvalues()[kk - 1];
-        const Eigen::VectorXd yv = es.eigenvectors().col(kk - 1);
-        const double res = std::fabs(beta[k] * yv[kk - 1]) / std::max(std::fabs(theta), 1e-300);
-        if (res < o.tolerance) {
-          best.theta = theta;
-          best.z = q.leftCols(kk) * yv;
-          best.residual = res;
-          best.converged = true;
-          return best;
-        }
-      }
       if (k + 1 < m && beta[k] <= 1e-12 * std::fabs(alpha[k])) {
         ++k;
         break;

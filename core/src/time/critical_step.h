@@ -45,9 +45,6 @@ struct CriticalStepOptions {
   // (a one-step call, then a fixed-point call whose first run repeated the first call's,
   // bit for bit, from the same seed): the same figures at half the operator applications.
   double accept_ratio = 0.0;
-  // Test the top Ritz pair after every Lanczos step and stop at the tolerance (false: only
-  // when the Krylov space of lanczos_steps is full, the figures of `weft check`).
-  bool test_each_step = false;
 };
 
 struct CriticalStep {

@@ -2430,20 +2430,8 @@ RunResult Solver::run() {
     // operator applications); only otherwise is the fixed point solved, going on from that
     // run (accept_ratio: one call, the figures of the former two, half the applications).
     CriticalStepOptions co;
-    // One Krylov space of 40 (where its 41 vectors of the free dofs fit in 256 MiB; else two
-    // of 20) in place of three restarted ones of 20: at the same tolerance it gets further
-    // per application (membrane sheet 100 x 100: residual 4.7e-3 after 40 applications, where
-    // 3 x 20 stopped at 3.0e-3 after 60), and the figure it gives stays on the safe side: the
-    // check takes theta (1 + residual), which came out at or above the 60- and the
-    // 80-application estimate (4.4149e15 against 4.4113e15, 4.4018e15). Tested after every
-    // step, so a top pair that converges early (distorted meshes) stops there.
-    co.lanczos_steps = 40;
-    co.restarts = 0;
-    if (41.0 * 8.0 * (I.has_rot ? 6.0 : 3.0) * static_cast<double>(I.nn) > 256.0 * 1024 * 1024) {
-      co.lanczos_steps = 20;
-      co.restarts = 1;
-    }
-    co.test_each_step = true;
+    co.lanczos_steps = 20;
+    co.restarts = 2;
     co.tolerance = 1e-3;
     co.damped_only = true;
     co.fixed_point_tolerance = 1e-3;
