@@ -22,17 +22,13 @@
 
 #include "bench_decks.h"
 #include "contact_stats_run.h"
+#include "deck_builder.h"
 #include "io/keyword_reader.h"
 #include "plugin/loader.h"
 #include "time/solver.h"
 #include "weaver.h"
 
 namespace {
-
-std::shared_ptr<weft::Registry> registry() {
-  static auto reg = weft::load_registry({WEFT_PLUGIN_BUILD_DIR});
-  return reg;
-}
 
 struct End {
   std::vector<double> x, v;
@@ -46,7 +42,7 @@ End run(weft::Model model, bool incremental, int threads) {
     if (!incremental) c.fields.set("BSORT", 1.0);
   }
   End e;
-  auto got = weft::testing::run_with_contact_stats(model, registry(), threads);
+  auto got = weft::testing::run_with_contact_stats(model, weft::testing::plugins(), threads);
   e.x = std::move(got.x);
   e.v = std::move(got.v);
   e.sliding = got.energies.sliding;
@@ -84,7 +80,7 @@ void expect_same(const End& a, const End& b, const char* what) {
 #ifndef WEFT_INCR_WOVEN
 TEST(ContactIncremental, bullet_on_layers_is_bitwise_the_same_as_a_full_search_every_cycle) {
   compare(weft::read_deck_text(weft::bench::bullet_deck(3, 80, true, nullptr, 0.0), "bullet3.k",
-                               *registry()));
+                               *weft::testing::plugins()));
 }
 #else
 
@@ -108,7 +104,7 @@ TEST(ContactIncremental, woven_layer_with_erosion_is_bitwise_the_same_as_a_full_
   set("extent = 0.03", "extent = 0.008");
   set("yarns = 6", "yarns = 4");
   weft::weave::WeaveOptions wo;
-  wo.registry = registry();
+  wo.registry = weft::testing::plugins();
   const auto layer = weft::weave::weave(recipe, "layer_q6_small.toml", wo);
   const fs::path dir = fs::temp_directory_path() / ("weft_incr_" + std::to_string(::getpid()));
   fs::create_directories(dir);
@@ -119,7 +115,7 @@ TEST(ContactIncremental, woven_layer_with_erosion_is_bitwise_the_same_as_a_full_
                                 << (src / "small" / "bullet_mesh_small.k").string()
                                 << "\n*INCLUDE\n" << (src / "single_layer.k").string()
                                 << "\n*END\n";
-  const weft::Model model = weft::read_deck((dir / "deck.k").string(), *registry());
+  const weft::Model model = weft::read_deck((dir / "deck.k").string(), *weft::testing::plugins());
   fs::remove_all(dir);
   const End one = run(model, true, 1);
   EXPECT_GT(one.incremental, 0);

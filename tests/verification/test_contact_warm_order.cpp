@@ -19,16 +19,12 @@
 
 #include "bench_decks.h"
 #include "contact_stats_run.h"
+#include "deck_builder.h"
 #include "io/keyword_reader.h"
 #include "plugin/loader.h"
 #include "time/solver.h"
 
 namespace {
-
-std::shared_ptr<weft::Registry> registry() {
-  static auto reg = weft::load_registry({WEFT_PLUGIN_BUILD_DIR});
-  return reg;
-}
 
 struct End {
   std::vector<double> x, v;
@@ -40,7 +36,7 @@ struct End {
 End run(weft::Model model, bool warm, int threads) {
   for (auto& c : model.contacts) c.fields.set("WARM", warm ? 1.0 : 0.0);
   End e;
-  auto got = weft::testing::run_with_contact_stats(model, registry(), threads);
+  auto got = weft::testing::run_with_contact_stats(model, weft::testing::plugins(), threads);
   e.x = std::move(got.x);
   e.v = std::move(got.v);
   e.sliding = got.energies.sliding;
@@ -64,7 +60,7 @@ void expect_same(const End& a, const End& b, const char* what) {
 
 TEST(ContactWarmOrder, jittered_layers_choose_the_same_segments_in_either_order) {
   weft::Model model = weft::read_deck_text(weft::bench::bullet_deck(3, 60, true, nullptr, 0.0),
-                                           "bullet3.k", *registry());
+                                           "bullet3.k", *weft::testing::plugins());
   // Offsets of up to 8 % of the 0.5 mm elements in the plane and 4 % of the 0.325 mm layer
   // spacing across (the slug's face stays above the top layer: 0.05 mm gap).
   std::mt19937 rng(20261221);
