@@ -331,6 +331,61 @@ inline double hourglass_coupling_cos2(const double (&sx)[3][3], const double (&s
   return std::clamp(1.0 - vn * vn / lam, 0.0, 1.0);
 }
 
+/// hourglass_coupling_cos2() (with sym3_max_eig()) for a pack of elements: lane by lane the
+/// same operations in the same order, the square roots and divisions as packed instructions
+/// (correctly rounded, so the bits of the scalar ones), acos and cos one lane at a time; the
+/// branches of the scalar form become lane selects of values computed in every lane (a lane
+/// whose value is not selected may compute NaN or inf there, never used).
+template <int W>
+inline weft_hex8::Pack<W> hourglass_coupling_cos2_pack(const weft_hex8::Pack<W> (&sx)[3][3],
+                                                       const weft_hex8::Pack<W> (&sb)[3][3],
+                                                       const weft_hex8::Pack<W>& vn) {
+  using P = weft_hex8::Pack<W>;
+  using weft_hex8::vsqrt;
+  const P l00 = vsqrt(sx[0][0]);
+  const P l10 = sx[1][0] / l00, l20 = sx[2][0] / l00;
+  const P l11 = vsqrt(sx[1][1] - l10 * l10);
+  const P l21 = (sx[2][1] - l20 * l10) / l11;
+  const P l22 = vsqrt(sx[2][2] - l20 * l20 - l21 * l21);
+  const P zero = 0.0;
+  const P lm[3][3] = {{l00, zero, zero}, {l10, l11, zero}, {l20, l21, l22}};
+  P sl[3][3];  // (B^T B) L
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      sl[i][j] = sb[i][0] * lm[0][j] + sb[i][1] * lm[1][j] + sb[i][2] * lm[2][j];
+  P a[3][3];  // L^T (B^T B) L
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) a[i][j] = lm[0][i] * sl[0][j] + lm[1][i] * sl[1][j] + lm[2][i] * sl[2][j];
+  // sym3_max_eig(a)
+  const P p1 = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+  const P q = (a[0][0] + a[1][1] + a[2][2]) / 3.0;
+  const P p2 = (a[0][0] - q) * (a[0][0] - q) + (a[1][1] - q) * (a[1][1] - q) +
+               (a[2][2] - q) * (a[2][2] - q) + 2.0 * p1;
+  const P p = vsqrt(p2 / 6.0);
+  P bm[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) bm[i][j] = (a[i][j] - (i == j ? q : zero)) / p;
+  const P det = bm[0][0] * (bm[1][1] * bm[2][2] - bm[1][2] * bm[2][1]) -
+                bm[0][1] * (bm[1][0] * bm[2][2] - bm[1][2] * bm[2][0]) +
+                bm[0][2] * (bm[1][0] * bm[2][1] - bm[1][1] * bm[2][0]);
+  const P half = det / 2.0;
+  P cs;
+  for (int l = 0; l < W; ++l) cs[l] = std::cos(std::acos(std::clamp(half[l], -1.0, 1.0)) / 3.0);
+  const P lt = q + 2.0 * p * cs;
+  const P v2 = vn * vn;
+  P lam, out;
+  for (int l = 0; l < W; ++l)
+    lam[l] = p1[l] <= 1e-300 ? std::max({a[0][0][l], a[1][1][l], a[2][2][l]}) : lt[l];
+  const P ratio = v2 / lam;
+  for (int l = 0; l < W; ++l) {
+    if (!(l00[l] > 0.0) || !(l11[l] > 0.0) || !(l22[l] > 0.0) || !(lam[l] > 0.0))
+      out[l] = 1.0;
+    else
+      out[l] = std::clamp(1.0 - ratio[l], 0.0, 1.0);
+  }
+  return out;
+}
+
 /// lane-wise std::max (the same comparison: a unless a < b).
 inline double vmax(double a, double b) { return std::max(a, b); }
 template <int W>
@@ -825,6 +880,11 @@ class Hex8 final : public weft::Element {
     double ehg[W] = {};
     StepStart starts[W]{};
     for (int l = 0; l < W; ++l) starts[l].done = true;
+    // The step's start for the whole pack (stable_step_start_pack(): the same bits) except
+    // for IHQ 6, whose stiffness bound is scalar code. Unused lanes keep lane 0's values.
+    const bool pack_start = ihq_ != 6;
+    bool live[W] = {};
+    P pc = snd[e0], ptrd = geo[kScGeo * e0 + kScTrD], plv = 1.0, pvn = vn;
     for (int l = 0; l < m; ++l) {
       const int32_t e = e0 + l;
       double* f = b.force + 3 * kNpe * e;
@@ -892,13 +952,12 @@ class Hex8 final : public weft::Element {
       b.internal_energy[e] += (w - 0.5 * (st[kStQ] + qb) * trd * dt) * vh;
       st[kStQ] = qb;
 
-      const StepSums<double> ls = lane_sums(sums, l);
       if (hg) {
         double qd[3][4], rs[3][4];
         for (int i = 0; i < 3; ++i)
           for (int k = 0; k < 4; ++k) qd[i][k] = qdot[i][k][l];
-        ehg[l] = hourglass_resistance(bne, vne, rho_s, c_s, ls.b2, gs + kScRot, st + kStHg, dt,
-                                      qd, rs);
+        ehg[l] = hourglass_resistance(bne, vne, rho_s, c_s, sums.b2[l], gs + kScRot, st + kStHg,
+                                      dt, qd, rs);
         for (int i = 0; i < 3; ++i)
           for (int k = 0; k < 4; ++k) res[i][k][l] = rs[i][k];
       }
@@ -906,8 +965,17 @@ class Hex8 final : public weft::Element {
       st[kStV] = vne;
       st[kStRelV] = st[kStV0] > 0.0 ? vne / st[kStV0] : 1.0;
 
-      starts[l] = stable_step_start(ls, bne, vne, c, trd, lv);
+      if (pack_start) {
+        live[l] = true;
+        pc[l] = c;
+        ptrd[l] = trd;
+        plv[l] = lv;
+        pvn[l] = vne;
+      } else {
+        starts[l] = stable_step_start(lane_sums(sums, l), bne, vne, c, trd, lv);
+      }
     }
+    if (pack_start) stable_step_start_pack<W>(sums, pvn, pc, ptrd, plv, live, starts);
     // The steps' Newton iterations side by side (a dead or spare lane: done, its value unused).
     double dts[W];
     for (int l = m; l < W; ++l) starts[l] = starts[0];
@@ -1488,6 +1556,80 @@ class Hex8 final : public weft::Element {
     out.dt0 = dt0;
     out.s = 0.5 * std::sqrt(combo(w1 + ca / dt0, wh + cc / dt0));
     return out;
+  }
+
+  /// stable_step_start() for a pack (every IHQ but 6, which force_pack() starts lane by
+  /// lane): lane by lane the same operations in the same order, as packed instructions where
+  /// they are correctly rounded (+ - * / sqrt), cbrt, acos and cos one lane at a time, so each
+  /// live lane gets the bits of the scalar start; a lane with live[l] false is left as it is.
+  template <int W>
+  void stable_step_start_pack(const StepSums<weft_hex8::Pack<W>>& sums,
+                              const weft_hex8::Pack<W>& vn, const weft_hex8::Pack<W>& c,
+                              const weft_hex8::Pack<W>& trd, const weft_hex8::Pack<W>& lvis,
+                              const bool* live, StepStart* out) const {
+    using P = weft_hex8::Pack<W>;
+    using weft_hex8::vsqrt;
+    const P amax = 0.5 * vsqrt(sums.amax2);
+    const P w1 = 4.0 * c * c * amax * amax / (vn * vn);
+    const P leff = 2.0 * c / vsqrt(w1);
+    constexpr double kQ2Ramp = 1e-6;  // stable_step_start()'s
+    P comp;
+    for (int l = 0; l < W; ++l) comp[l] = trd[l] < 0.0 ? std::fabs(trd[l]) : 0.0;
+    const P ramp = comp * lvis / (kQ2Ramp * c);
+    P lin;
+    for (int l = 0; l < W; ++l) lin[l] = std::min(1.0, ramp[l]);
+    lin = 0.5 + 0.5 * lin;
+    const P xi = (lvis / leff) * (q2_ * lin + 2.0 * q1_ * q1_ * lvis * comp / c);
+    P wh = 0.0, ch = 0.0, cos2 = 0.0;
+    if (!sr_ && qm_ > 0.0) {
+      P gram = 0.0;
+      P dots[4][4];
+      for (int m = 0; m < 4; ++m)
+        for (int k = m; k < 4; ++k)
+          for (int l = 0; l < W; ++l) dots[m][k][l] = dots[k][m][l] = std::fabs(sums.dots[m][k][l]);
+      for (int m = 0; m < 4; ++m) {
+        P row = 0.0;
+        for (int k = 0; k < 4; ++k) row += dots[m][k];
+        gram = vmax(gram, row);
+      }
+      const P mnode = rho_ * vn / 8.0;
+      if (stiffness_hg_) {
+        const P kmax = qm_ * pmod_ * sums.b2 / (8.0 * vn) * gram;
+        wh = kmax / mnode;
+      } else {
+        const P v2 = vn * vn;
+        P cb;
+        for (int l = 0; l < W; ++l) cb[l] = std::cbrt(v2[l]);
+        const P ah = qm_ * rho_ * c * cb / 4.0;
+        ch = 2.0 * ah * gram / mnode;
+      }
+      cos2 = hourglass_coupling_cos2_pack<W>(sums.sx, sums.sb, vn);
+    }
+    auto combo = [&cos2](const P& a, const P& h) {
+      return 0.5 * (a + h) + vsqrt(0.25 * (a - h) * (a - h) + a * h * cos2);
+    };
+    const P w1s = vsqrt(w1);
+    const P ca = 4.0 * xi * w1s, cc = ch;
+    const P dt0 = 2.0 / vsqrt(combo(w1, wh));
+    const P s = 0.5 * vsqrt(combo(w1 + ca / dt0, wh + cc / dt0));
+    for (int l = 0; l < W; ++l) {
+      if (!live[l]) continue;
+      StepStart& o = out[l];
+      o = StepStart{};
+      o.done = true;
+      o.dt = std::numeric_limits<double>::infinity();
+      if (!(c[l] > 0.0) || !(vn[l] > 0.0)) continue;
+      o.dt = dt0[l];
+      if ((ca[l] == 0.0 && cc[l] == 0.0) || !(dt0[l] > 0.0) || !std::isfinite(dt0[l])) continue;
+      o.done = false;
+      o.w1 = w1[l];
+      o.wh = wh[l];
+      o.ca = ca[l];
+      o.cc = cc[l];
+      o.cos2 = cos2[l];
+      o.dt0 = dt0[l];
+      o.s = s[l];
+    }
   }
 
   /// The steps of W elements from their StepStart, the Newton iterations side by side (each
