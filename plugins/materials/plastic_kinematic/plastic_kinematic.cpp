@@ -129,48 +129,175 @@ class PlasticKinematic final : public weft::Material {
   weft::Status update(weft::MaterialBatch& b) const override {
     const bool plane = b.mode == weft::StressMode::plane_stress;
     const double c = plane ? el_.plate_wave_speed(rho_) : el_.solid_wave_speed(rho_);
-    for (int32_t i = 0; i < b.n; ++i) {
-      double* de = b.deps + 6 * i;
-      const double* so = b.sig_old + 6 * i;
+    int32_t i = 0;
+    if (!plane) {
+      // Solids: kLanes points at a time where all of them live (solid_pack(): the bits of
+      // radial_return()); a pack with a dead point and the rest one point at a time.
+      for (; i + kLanes <= b.n; i += kLanes) {
+        bool all = true;
+        for (int l = 0; l < kLanes; ++l) all = all && weft::matmath::point_alive(b.alive, i + l);
+        if (all) {
+          int32_t bad = -1;
+          solid_pack(b, i, c, bad);
+          if (bad >= 0) {
+            b.bad_index = bad;
+            return weft::Status::failed;
+          }
+          continue;
+        }
+        for (int l = 0; l < kLanes; ++l)
+          if (!one_point(b, i + l, c, plane)) return weft::Status::failed;
+      }
+    }
+    for (; i < b.n; ++i)
+      if (!one_point(b, i, c, plane)) return weft::Status::failed;
+    return weft::Status::ok;
+  }
+
+ private:
+  static constexpr int kLanes = 4;
+
+  /// update() for point i alone (false: its result is not finite, b.bad_index = i).
+  bool one_point(weft::MaterialBatch& b, int32_t i, double c, bool plane) const {
+    double* de = b.deps + 6 * i;
+    const double* so = b.sig_old + 6 * i;
+    double* sn = b.sig_new + 6 * i;
+    double* st = b.state + i * kStateSize;
+    b.sound_speed[i] = c;
+    if (!weft::matmath::point_alive(b.alive, i)) {
+      weft::matmath::zero6(sn);
+      if (plane) de[2] = 0.0;
+      return true;
+    }
+    ReturnPoint r;
+    bool ok = true;
+    if (plane) {
+      ok = plane_stress_return(de, so, st, b.dt, r);
+      r.sig[2] = 0.0;  // converged to round-off; make it exact
+    } else {
+      radial_return(de, so, st, b.dt, r);
+    }
+    ok = ok && weft::matmath::finite6(r.sig) && std::isfinite(r.eps_p);
+    if (!ok) {
+      b.bad_index = i;
+      return false;
+    }
+    for (int k = 0; k < 6; ++k) {
+      sn[k] = r.sig[k];
+      st[kAlpha + k] = r.alpha[k];
+    }
+    st[kEpsP] = r.eps_p;
+    st[kRate] = r.rate;
+    st[kYield] = r.yield;
+    // LS-DYNA erodes when the effective plastic strain reaches FS (FS = 0: never).
+    if (fs_ > 0.0 && r.eps_p >= fs_) {
+      if (b.alive) b.alive[i] = 0;
+      st[kCause] = static_cast<double>(static_cast<int32_t>(weft::ErosionCause::plastic_strain));
+      weft::matmath::zero6(sn);
+    }
+    return true;
+  }
+
+
+  /// update() for the kLanes live solid points i0 .. i0 + kLanes - 1 side by side: the
+  /// operations of radial_return() and effective_rate() in their order, lane by lane (loops
+  /// over the lanes the compiler packs; sqrt and / are correctly rounded, pow runs one lane at a
+  /// time), the yield test a lane select of values computed in every lane. Each point gets the
+  /// bits of the one-point code. Writes the points in order and stops at the first whose
+  /// result is not finite (bad: its index; the points before it are written, as the one-point
+  /// loop leaves them).
+  void solid_pack(weft::MaterialBatch& b, int32_t i0, double c, int32_t& bad) const {
+    constexpr int W = kLanes;
+    const double g = el_.shear, lam = el_.lambda;
+    double sig[6][W], xi[6][W], al[6][W], de[6][W];
+    double q[W], rate[W], f[W], eps[W], yold[W];
+    for (int l = 0; l < W; ++l) {
+      const double* d = b.deps + 6 * (i0 + l);
+      const double* so = b.sig_old + 6 * (i0 + l);
+      const double* st = b.state + (i0 + l) * kStateSize;
+      for (int k = 0; k < 6; ++k) {
+        de[k][l] = d[k];
+        sig[k][l] = so[k];
+        al[k][l] = st[kAlpha + k];
+      }
+      eps[l] = st[kEpsP];
+    }
+    for (int l = 0; l < W; ++l) {  // IsoElastic::add_increment
+      const double vol = lam * (de[0][l] + de[1][l] + de[2][l]);
+      sig[0][l] += vol + 2.0 * g * de[0][l];
+      sig[1][l] += vol + 2.0 * g * de[1][l];
+      sig[2][l] += vol + 2.0 * g * de[2][l];
+      sig[3][l] += g * de[3][l];
+      sig[4][l] += g * de[4][l];
+      sig[5][l] += g * de[5][l];
+    }
+    for (int l = 0; l < W; ++l) {
+      for (int k = 0; k < 6; ++k) xi[k][l] = sig[k][l] - al[k][l];
+      const double mean = (xi[0][l] + xi[1][l] + xi[2][l]) / 3.0;
+      xi[0][l] -= mean;
+      xi[1][l] -= mean;
+      xi[2][l] -= mean;
+      q[l] = std::sqrt(1.5 * (xi[0][l] * xi[0][l] + xi[1][l] * xi[1][l] + xi[2][l] * xi[2][l] +
+                              2.0 * (xi[3][l] * xi[3][l] + xi[4][l] * xi[4][l] +
+                                     xi[5][l] * xi[5][l])));
+    }
+    if (b.dt > 0.0) {  // effective_rate()
+      for (int l = 0; l < W; ++l) {
+        const double m = (de[0][l] + de[1][l] + de[2][l]) / 3.0;
+        const double a = de[0][l] - m, bb = de[1][l] - m, cc = de[2][l] - m;
+        const double ee = a * a + bb * bb + cc * cc +
+                          0.5 * (de[3][l] * de[3][l] + de[4][l] * de[4][l] + de[5][l] * de[5][l]);
+        rate[l] = std::sqrt(2.0 / 3.0 * ee) / b.dt;
+      }
+    } else {
+      for (int l = 0; l < W; ++l) rate[l] = 0.0;
+    }
+    for (int l = 0; l < W; ++l) f[l] = rate_factor(rate[l]);
+    for (int l = 0; l < W; ++l) yold[l] = f[l] * (sigy_ + beta_ * ep_mod_ * eps[l]);
+    const double kin = (1.0 - beta_) * ep_mod_;
+    double ratio[W], epn[W], ynew[W];
+    bool plastic[W];
+    for (int l = 0; l < W; ++l) {
+      plastic[l] = !(q[l] <= yold[l]);
+      const double dl = (q[l] - yold[l]) / (3.0 * g + kin + f[l] * beta_ * ep_mod_);
+      ratio[l] = dl / q[l];
+      epn[l] = eps[l] + dl;
+      ynew[l] = f[l] * (sigy_ + beta_ * ep_mod_ * epn[l]);
+    }
+    double sp[6][W], ap[6][W];
+    for (int k = 0; k < 6; ++k)
+      for (int l = 0; l < W; ++l) {
+        sp[k][l] = sig[k][l] - 3.0 * g * ratio[l] * xi[k][l];
+        ap[k][l] = al[k][l] + kin * ratio[l] * xi[k][l];
+      }
+    for (int l = 0; l < W; ++l) {
+      const int32_t i = i0 + l;
       double* sn = b.sig_new + 6 * i;
       double* st = b.state + i * kStateSize;
       b.sound_speed[i] = c;
-      if (!weft::matmath::point_alive(b.alive, i)) {
-        weft::matmath::zero6(sn);
-        if (plane) de[2] = 0.0;
-        continue;
-      }
-      ReturnPoint r;
-      bool ok = true;
-      if (plane) {
-        ok = plane_stress_return(de, so, st, b.dt, r);
-        r.sig[2] = 0.0;  // converged to round-off; make it exact
-      } else {
-        radial_return(de, so, st, b.dt, r);
-      }
-      ok = ok && weft::matmath::finite6(r.sig) && std::isfinite(r.eps_p);
-      if (!ok) {
-        b.bad_index = i;
-        return weft::Status::failed;
+      const bool p = plastic[l];
+      double r[6];
+      for (int k = 0; k < 6; ++k) r[k] = p ? sp[k][l] : sig[k][l];
+      const double e = p ? epn[l] : eps[l];
+      if (!(weft::matmath::finite6(r) && std::isfinite(e))) {
+        bad = i;
+        return;
       }
       for (int k = 0; k < 6; ++k) {
-        sn[k] = r.sig[k];
-        st[kAlpha + k] = r.alpha[k];
+        sn[k] = r[k];
+        st[kAlpha + k] = p ? ap[k][l] : al[k][l];
       }
-      st[kEpsP] = r.eps_p;
-      st[kRate] = r.rate;
-      st[kYield] = r.yield;
-      // LS-DYNA erodes when the effective plastic strain reaches FS (FS = 0: never).
-      if (fs_ > 0.0 && r.eps_p >= fs_) {
+      st[kEpsP] = e;
+      st[kRate] = rate[l];
+      st[kYield] = p ? ynew[l] : yold[l];
+      if (fs_ > 0.0 && e >= fs_) {
         if (b.alive) b.alive[i] = 0;
         st[kCause] = static_cast<double>(static_cast<int32_t>(weft::ErosionCause::plastic_strain));
         weft::matmath::zero6(sn);
       }
     }
-    return weft::Status::ok;
   }
 
- private:
   /// Effective strain rate of the increment: von Mises equivalent of the deviatoric total strain
   /// rate, sqrt(2/3 e'_ij e'_ij) / dt, which equals the axial rate in incompressible uniaxial
   /// flow (the rate Cowper-Symonds constants are fitted to).
