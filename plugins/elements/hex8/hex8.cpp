@@ -66,6 +66,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <string>
 #include <vector>
@@ -83,6 +84,14 @@ using weft::ElementTraits;
 using weft::MaterialBatch;
 using weft::MaterialInfo;
 using weft::Status;
+
+// x86-64 with GCC or Clang: ELFORM 1's kernel also compiled for AVX2, picked at run time
+// (Hex8::forces_avx2()).
+#if defined(__x86_64__) && defined(__GNUC__)
+#define WEFT_HEX8_AVX2 1
+#else
+#define WEFT_HEX8_AVX2 0
+#endif
 
 constexpr int kNpe = 8;
 /// Elements per pack of the ELFORM 1 kernel (hex8_pack.h).
@@ -619,6 +628,12 @@ class Hex8 final : public weft::Element {
     lame(c.material, mu_, lam);
     lbar_ = lam + 2.0 * mu_ > 0.0 ? 2.0 * mu_ * lam / (lam + 2.0 * mu_) : 0.0;
     young_ = lam + mu_ > 0.0 ? mu_ * (3.0 * lam + 2.0 * mu_) / (lam + mu_) : 0.0;
+#if WEFT_HEX8_AVX2
+    // WEFT_HEX8_ISA=sse2 keeps the baseline code (to compare the two paths' results).
+    __builtin_cpu_init();
+    const char* isa = std::getenv("WEFT_HEX8_ISA");
+    avx2_ = __builtin_cpu_supports("avx2") && !(isa && std::string(isa) == "sse2");
+#endif
   }
 
   ElementTraits traits() const override {
@@ -716,6 +731,25 @@ class Hex8 final : public weft::Element {
 
   Status internal_forces(ElementBlock& b) const override {
     if (sr_) return internal_forces_sr(b);
+#if WEFT_HEX8_AVX2
+    if (avx2_) return forces_avx2(*this, b);
+#endif
+    return internal_forces_e1(b);
+  }
+
+#if WEFT_HEX8_AVX2
+  /// ELFORM 1's kernel with every call it makes inlined (flatten) and compiled for AVX2: the
+  /// packs of 4 lanes become one 256-bit instruction instead of two 128-bit ones. The same
+  /// operations in the same order, each IEEE-rounded (no FMA: "avx2" does not enable it, so
+  /// nothing is contracted), the same library calls: the bits of the SSE2 code (checked on
+  /// the Taylor bar against WEFT_HEX8_ISA=sse2).
+  __attribute__((target("avx2"), flatten)) static Status forces_avx2(const Hex8& h,
+                                                                      ElementBlock& b) {
+    return h.internal_forces_e1(b);
+  }
+#endif
+
+  [[gnu::flatten]] Status internal_forces_e1(ElementBlock& b) const {
     const int32_t n = b.n;
     const double dt = b.dt;
     double* deps = b.scratch;
@@ -789,7 +823,9 @@ class Hex8 final : public weft::Element {
   /// lane's values are not used: it may be inverted). The first live element with a
   /// non-positive volume, in element order, stops the pass.
   template <int W>
-  [[gnu::flatten]] Status strain_pack(ElementBlock& b, int32_t e0, int32_t m, const uint8_t* alive, double* deps,
+  // always_inline: inlined whole into internal_forces_e1() and forces_avx2() (flatten alone
+  // stops at GCC's stack-frame growth limit and would leave the AVX2 path calling SSE2 code).
+  [[gnu::flatten, gnu::always_inline]] inline Status strain_pack(ElementBlock& b, int32_t e0, int32_t m, const uint8_t* alive, double* deps,
                      double* sig_old, double* geo) const {
     using P = weft_hex8::Pack<W>;
     const double dt = b.dt;
@@ -850,7 +886,7 @@ class Hex8 final : public weft::Element {
   /// hourglass resistance, the stable step's finish) one lane at a time, each in the order of
   /// one element at a time. Spare and dead lanes are computed and not used.
   template <int W>
-  [[gnu::flatten]] void force_pack(ElementBlock& b, int32_t e0, int32_t m, const uint8_t* alive,
+  [[gnu::flatten, gnu::always_inline]] inline void force_pack(ElementBlock& b, int32_t e0, int32_t m, const uint8_t* alive,
                   const double* deps, const double* sig_old, const double* snd,
                   const double* geo) const {
     using P = weft_hex8::Pack<W>;
@@ -1708,6 +1744,7 @@ class Hex8 final : public weft::Element {
   double mu_ = 0.0, lbar_ = 0.0, young_ = 0.0;
   double c0_ = 0.0;
   bool stiffness_hg_ = false;
+  bool avx2_ = false;  // the CPU runs AVX2: ELFORM 1 through forces_avx2()
 };
 
 }  // namespace
