@@ -65,6 +65,7 @@
 /// at a time).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
@@ -137,7 +138,11 @@ constexpr int kScVh = 10;       // mid-step volume
 constexpr int kScVn = 11;       // volume at x^n
 constexpr int kScB = 12;        // 24: dV/dx_a at x^n, component-major b[i*8 + a]
 constexpr int kScGeo = 36;
-constexpr int kScratchSize = 6 + 6 + 1 + 1 + kScGeo;  // deps, sig_old, c, alive fallback, geo
+// Then the x^n and v of every full pack as the strain pass gathered them, pack-major (48 packs
+// a pack of elements: 48 doubles an element) at a 32-byte boundary (the 49th double an element
+// is room for the alignment), for the force pass to read instead of gathering them again.
+constexpr int kScXV = 49;
+constexpr int kScratchSize = 6 + 6 + 1 + 1 + kScGeo + kScXV;  // deps, sig_old, c, alive fallback, geo, xv
 
 // ELFORM 2 element state layout: the ELFORM 1 volume entries, then the 8 Gauss points'
 // stresses (6 each, global frame) and material histories (state_size each).
@@ -757,6 +762,12 @@ class Hex8 final : public weft::Element {
     double* snd = sig_old + 6 * n;
     double* fallback_alive = snd + n;
     double* geo = fallback_alive + n;
+    // The full packs' x^n and v (kScXV): a short block (n < kLanes) has no full pack.
+    weft_hex8::Pack<kLanes>* xv = nullptr;
+    if (n >= kLanes) {
+      const auto at = reinterpret_cast<std::uintptr_t>(geo + kScGeo * n);
+      xv = reinterpret_cast<weft_hex8::Pack<kLanes>*>((at + 31) & ~static_cast<std::uintptr_t>(31));
+    }
     uint8_t* alive = b.alive;
     if (!alive) {
       alive = reinterpret_cast<uint8_t*>(fallback_alive);
@@ -768,7 +779,7 @@ class Hex8 final : public weft::Element {
     // core may erode it and run the block again: *CONTROL_SOLID PSFAIL).
     for (int32_t e0 = 0; e0 < n; e0 += kLanes) {
       const Status ps = strain_pack<kLanes>(b, e0, std::min<int32_t>(kLanes, n - e0), alive, deps,
-                                            sig_old, geo);
+                                            sig_old, geo, xv);
       if (ps != Status::ok) return ps;
     }
 
@@ -793,7 +804,8 @@ class Hex8 final : public weft::Element {
     // Pass 3: forces, bulk viscosity, hourglass, energies, stable step, kLanes elements at a
     // time.
     for (int32_t e0 = 0; e0 < n; e0 += kLanes)
-      force_pack<kLanes>(b, e0, std::min<int32_t>(kLanes, n - e0), alive, deps, sig_old, snd, geo);
+      force_pack<kLanes>(b, e0, std::min<int32_t>(kLanes, n - e0), alive, deps, sig_old, snd, geo,
+                         xv);
     return Status::ok;
   }
 
@@ -826,10 +838,13 @@ class Hex8 final : public weft::Element {
   // always_inline: inlined whole into internal_forces_e1() and forces_avx2() (flatten alone
   // stops at GCC's stack-frame growth limit and would leave the AVX2 path calling SSE2 code).
   [[gnu::flatten, gnu::always_inline]] inline Status strain_pack(ElementBlock& b, int32_t e0, int32_t m, const uint8_t* alive, double* deps,
-                     double* sig_old, double* geo) const {
+                     double* sig_old, double* geo, weft_hex8::Pack<W>* xv) const {
     using P = weft_hex8::Pack<W>;
     const double dt = b.dt;
-    P x[24], v[24], xh[24], bh[24], bn[24], sig[6];
+    P xl[24], vl[24], xh[24], bh[24], bn[24], sig[6];
+    // A full pack gathers into its place in scratch (the force pass reads it there).
+    P* x = m == W && xv ? xv + 48 * (e0 / W) : xl;
+    P* v = m == W && xv ? x + 24 : vl;
     gather_xv(b, e0, m, x, v);
     for (int l = 0; l < W; ++l) {
       const int32_t e = e0 + std::min<int32_t>(l, m - 1);
@@ -888,12 +903,21 @@ class Hex8 final : public weft::Element {
   template <int W>
   [[gnu::flatten, gnu::always_inline]] inline void force_pack(ElementBlock& b, int32_t e0, int32_t m, const uint8_t* alive,
                   const double* deps, const double* sig_old, const double* snd,
-                  const double* geo) const {
+                  const double* geo, const weft_hex8::Pack<W>* xv) const {
     using P = weft_hex8::Pack<W>;
     const double dt = b.dt;
     const bool hg = qm_ > 0.0;
-    P x[24], v[24], bn[24], vn;
-    gather_xv(b, e0, m, x, v);
+    // x^n and v: a full pack's from the strain pass (the same values: the nodes do not move
+    // between the passes), a short pack's gathered again.
+    P xl[24], vl[24], bn[24], vn;
+    const P* x = xl;
+    const P* v = vl;
+    if (m == W && xv) {
+      x = xv + 48 * (e0 / W);
+      v = x + 24;
+    } else {
+      gather_xv(b, e0, m, xl, vl);
+    }
     for (int l = 0; l < W; ++l) {
       const int32_t e = e0 + std::min<int32_t>(l, m - 1);
       const double* gs = geo + kScGeo * e;
