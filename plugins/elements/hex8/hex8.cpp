@@ -456,7 +456,10 @@ inline void step_sums(const T* x, const T* bn, const T (*gam)[8], StepSums<T>& o
     amax2 = vmax(amax2, cx * cx + cy * cy + cz * cz);
   }
   out.amax2 = amax2;
-  if (!gam) return;
+  if (!gam) {
+    out.b2 = T(0.0);  // unused without hourglass control; set so no caller reads an indeterminate value
+    return;
+  }
   for (int m = 0; m < 4; ++m)
     for (int k = 0; k < 4; ++k) out.dots[m][k] = 0.0;
   for (int a = 0; a < kNpe; ++a)  // the 10 sums side by side, each in node order
