@@ -16,6 +16,8 @@
 // [selftest] design_step; 0: runs where the optimiser goes, as before the lattice) and
 // WEFT_GAP_SELFTEST_CAMPAIGN (another campaign file, relative to the source tree or absolute,
 // e.g. examples/taylor_gap/campaign_scaled.toml: the same bar with the 1/10 bar's shots).
+// WEFT_GAP_SELFTEST_FIRST_DRAW=N: start at draw N (draws N .. N + DRAWS - 1; each draw's truth
+// and noise are those of the same draw in a run from 0, so one slow draw can be run alone).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -48,6 +50,7 @@ TEST(GapSelftestLong, TaylorBarScores) {
   SolverModel m(c, std::string(WEFT_BINARY_DIR) + "/bin/weft");
   SelftestOptions o;
   if (const char* d = std::getenv("WEFT_GAP_SELFTEST_DRAWS")) o.draws = std::atoi(d);
+  if (const char* d = std::getenv("WEFT_GAP_SELFTEST_FIRST_DRAW")) o.first_draw = std::atoi(d);
   auto list = [](const char* v) {
     std::vector<std::string> out;
     std::stringstream ss(v);

@@ -104,6 +104,7 @@ int main(int argc, char** argv) {
   synth->add_option("-o", synth_out, "CSV to write (the measured-data format)")->required();
   auto* self = app.add_subcommand("selftest", "the diagnosis scored on synthetic experiments with a withheld effect");
   int st_draws = 0;
+  int st_first_draw = 0;
   long long st_seed = -1;
   std::vector<std::string> st_effects;
   std::string st_controls = "null,pair,out_of_catalogue";
@@ -112,6 +113,8 @@ int main(int argc, char** argv) {
   self->add_option("--weft", weft, "solver executable (default: weft next to weft-gap)");
   self->add_option("--workers", workers, "parallel solver processes (default: [run] workers)");
   self->add_option("--draws", st_draws, "draws per effect and control (default: [selftest] draws)");
+  self->add_option("--first-draw", st_first_draw,
+                   "index of the first draw (draws N .. N + draws - 1, each the same as in a run from 0)");
   self->add_option("--seed", st_seed, "seed of the draws and the noise (default: [selftest] seed)");
   self->add_option("--effects", st_effects, "effects to withhold (default: [selftest] effects, else all physical)")
       ->delimiter(',');
@@ -251,6 +254,7 @@ int main(int argc, char** argv) {
     if (*self) {
       SelftestOptions so;
       so.draws = st_draws;
+      so.first_draw = st_first_draw;
       so.seed = st_seed;
       so.effects = st_effects;
       so.controls.clear();

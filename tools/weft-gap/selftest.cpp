@@ -99,6 +99,8 @@ json selftest(const Campaign& c, GapModel& model, const SelftestOptions& opt) {
   const SelftestSettings& st = c.selftest;
   const int draws = opt.draws > 0 ? opt.draws : st.draws;
   const unsigned long long seed = opt.seed >= 0 ? static_cast<unsigned long long>(opt.seed) : st.seed;
+  if (opt.first_draw < 0) throw std::runtime_error("selftest: first draw " + std::to_string(opt.first_draw) + " < 0");
+  const int d0 = opt.first_draw, d1 = opt.first_draw + draws;
   std::vector<std::string> effects = !opt.effects.empty() ? opt.effects : st.effects;
   if (effects.empty())
     for (const auto& e : c.effects)
@@ -114,14 +116,14 @@ json selftest(const Campaign& c, GapModel& model, const SelftestOptions& opt) {
   json skipped = json::array();  // asked-for controls the campaign cannot make (said, not hidden)
   if (opt.effect_trials)
     for (const auto& n : effects)
-      for (int d = 0; d < draws; ++d) trials.push_back({"effect", {n}, n, d, false});
+      for (int d = d0; d < d1; ++d) trials.push_back({"effect", {n}, n, d, false});
   if (opt.controls.count("null"))
-    for (int d = 0; d < draws; ++d) trials.push_back({"null", {}, "control: no effect", d, false});
+    for (int d = d0; d < d1; ++d) trials.push_back({"null", {}, "control: no effect", d, false});
   if (opt.controls.count("pair")) {
     std::vector<std::string> pr = st.pair;
     if (pr.empty() && effects.size() >= 2) pr = {effects[0], effects[1]};
     if (pr.size() == 2)
-      for (int d = 0; d < draws; ++d) trials.push_back({"pair", pr, "control: " + pr[0] + " + " + pr[1], d, false});
+      for (int d = d0; d < d1; ++d) trials.push_back({"pair", pr, "control: " + pr[0] + " + " + pr[1], d, false});
     else
       skipped.push_back("pair: fewer than two effects and no [selftest] pair");
   }
@@ -129,10 +131,10 @@ json selftest(const Campaign& c, GapModel& model, const SelftestOptions& opt) {
     if (!st.out_of_catalogue.empty()) {
       std::string lab;
       for (const auto& [k, v] : st.out_of_catalogue) lab += (lab.empty() ? "" : ", ") + k + "=" + fmt(v);
-      for (int d = 0; d < draws; ++d) trials.push_back({"out_of_catalogue", {}, "control: outside (" + lab + ")", d, false});
+      for (int d = d0; d < d1; ++d) trials.push_back({"out_of_catalogue", {}, "control: outside (" + lab + ")", d, false});
     } else if (!st.out_of_catalogue_effect.empty()) {
       const std::string& n = st.out_of_catalogue_effect;
-      for (int d = 0; d < draws; ++d)
+      for (int d = d0; d < d1; ++d)
         trials.push_back({"out_of_catalogue", {n}, "control: outside (" + n + " withheld)", d, true});
     } else {
       skipped.push_back("out_of_catalogue: no [selftest] out_of_catalogue or out_of_catalogue_effect");
@@ -542,6 +544,7 @@ json selftest(const Campaign& c, GapModel& model, const SelftestOptions& opt) {
   out["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out["seed"] = seed;
   out["draws"] = draws;
+  out["first_draw"] = d0;
   out["campaign"] = c.name;
   out["truth_numerical"] = st.truth_numerical;
   return out;
@@ -550,9 +553,10 @@ json selftest(const Campaign& c, GapModel& model, const SelftestOptions& opt) {
 std::string selftest_table(const json& rep) {
   std::string s;
   char b[512];
-  std::snprintf(b, sizeof b, "weft-gap selftest: %s, %d draws per effect, seed %llu, truth on %s\n",
+  const int d0 = rep.value("first_draw", 0);
+  std::snprintf(b, sizeof b, "weft-gap selftest: %s, %d draws per effect%s, seed %llu, truth on %s\n",
                 rep["campaign"].get<std::string>().c_str(), rep["draws"].get<int>(),
-                rep["seed"].get<unsigned long long>(),
+                d0 > 0 ? (" from draw " + std::to_string(d0)).c_str() : "", rep["seed"].get<unsigned long long>(),
                 rep["truth_numerical"].empty() ? "the diagnoser's discretisation"
                                                : ("+ " + rep["truth_numerical"].dump()).c_str());
   s += b;

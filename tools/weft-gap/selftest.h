@@ -19,6 +19,10 @@ namespace weft::gap {
 
 struct SelftestOptions {
   int draws = 0;                          // 0: [selftest] draws
+  // The first draw's index: draws first_draw .. first_draw + draws - 1. A trial's truth and noise
+  // come from (seed, draw index, label) alone, so draw N run by itself is the draw N of a run
+  // from 0 (a long self-test can be resumed, or one slow draw run alone).
+  int first_draw = 0;
   long long seed = -1;                    // < 0: [selftest] seed
   std::vector<std::string> effects;       // empty: [selftest] effects, else every physical effect
   bool effect_trials = true;              // false: the controls only (no withheld-effect rows)
