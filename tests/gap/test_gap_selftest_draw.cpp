@@ -91,3 +91,32 @@ TEST(GapSelftestDraw, TaylorScaledDrawTwoAloneIsSrc6p2e5) {
   EXPECT_EQ(alone["trials"][0]["truth"], trial(seq, "rate_hardening", 2)["truth"]);
   EXPECT_NE(selftest_table(alone).find("from draw 2"), std::string::npos);
 }
+
+// A pair-control draw whose verdict attributes a true effect alone (a tie led by it, or it named
+// without the other) records that effect's interval, so the draw's report can say what SRC it
+// stated; the pair's own fit, where the verdict is the combination, overrides it.
+TEST(GapSelftestDraw, PairControlRecordsTheAttributedTrueEffectsInterval) {
+  const Campaign c = load_campaign(std::string(WEFT_SOURCE_DIR) + "/examples/gap_analytic/campaign.toml");
+  SelftestOptions o;
+  o.effect_trials = false;
+  o.effects = {"rate_hardening", "wall_friction"};
+  o.controls = {"pair"};
+  o.draws = 3;
+  AnalyticTaylor m(c);
+  const json r = selftest(c, m, o);
+  int attributed = 0;
+  for (const auto& t : r["trials"]) {
+    ASSERT_EQ(t["kind"], "pair");
+    for (const auto& a : t["attributions"]) {
+      if (a["effects"].size() != 1) continue;
+      const std::string e = a["effects"][0];
+      if (e != "rate_hardening" && e != "wall_friction") continue;
+      ++attributed;
+      ASSERT_TRUE(t["intervals"].contains(e)) << "draw " << t["draw"] << " " << e;
+      const auto& iv = t["intervals"][e];
+      EXPECT_LE(iv["interval95"][0].get<double>(), iv["interval95"][1].get<double>());
+      EXPECT_EQ(iv["true"], t["truth_effect_values"][e][iv["param"].get<std::string>()]);
+    }
+  }
+  EXPECT_GT(attributed, 0) << "no pair draw attributed a true effect alone: the check checked nothing";
+}

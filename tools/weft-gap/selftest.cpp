@@ -404,8 +404,16 @@ json selftest(const Campaign& c, GapModel& model, const SelftestOptions& opt) {
     if (t.kind == "effect" && rep.contains("attribution")) {
       for (const auto& a : rep["attribution"])
         if (a["effect"] == t.truth_effects.front()) take_interval(a);
-    } else if (t.kind == "pair" && fix && rec["combination"].get<bool>()) {
-      take_interval(*fix);
+    } else if (t.kind == "pair") {
+      // A true effect attributed alone (e.g. the dominant one of a tie) states its interval too;
+      // the pair's fit, where it is the verdict, overrides it. (Not scored: the controls' rows
+      // count verdicts; the interval is what the report of a control draw can quote.)
+      if (rep.contains("attribution"))
+        for (const auto& a : rep["attribution"])
+          if (std::find(t.truth_effects.begin(), t.truth_effects.end(), a["effect"].get<std::string>()) !=
+              t.truth_effects.end())
+            take_interval(a);
+      if (fix && rec["combination"].get<bool>()) take_interval(*fix);
     }
     rec["intervals"] = intervals;
     if (fix) {
