@@ -59,6 +59,27 @@ struct ContactConfig {
   bool one_sided = false;
 };
 
+/// What a penalty contact finds penetrating at the first force evaluation of a fresh run
+/// (t = 0), measured with the gap and contact thickness its force uses. LS-DYNA's penalty
+/// contacts with IGNORE 0 move such nodes onto the surface at t = 0 (with a warning each);
+/// weft's push them out with the penalty force, so the core warns where any exist.
+struct InitialPenetration {
+  /// Nodes of one side found inside the other side's contact surface: side 0 the nodes of
+  /// surface a (all nodes for a single surface), side 1 those of surface b.
+  struct Side {
+    int32_t count = 0;      ///< slave nodes penetrating by more than the floor
+    double depth = 0.0;     ///< the deepest penetration [length]
+    double thickness = 0.0; ///< contact thickness at the deepest (t_seg/2 + t_node/2; 0: solids) [length]
+    int32_t node = -1;      ///< its slave node (core node index)
+    int32_t segment = -1;   ///< the segment it penetrates (index into the master surface)
+  };
+  bool measured = false;  ///< set by a plugin that measured (false: it does not measure)
+  /// Depths up to floor_fraction x (contact thickness, or the segment's size where that is 0)
+  /// are not counted (round-off of touching surfaces).
+  double floor_fraction = 0.0;
+  Side side[2];
+};
+
 /// Data of one cycle. Forces are ADDED to `force` (global frame); energies and bounds are out.
 struct ContactStep {
   NodalView nodes;                 ///< x^n and v^{n-1/2}
@@ -72,6 +93,9 @@ struct ContactStep {
   double stable_dt = std::numeric_limits<double>::infinity();
   double resultant[3] = {0.0, 0.0, 0.0};  ///< out: total force on surface b (rcforc) [force]
   int32_t active_pairs = 0;               ///< out: penetrating pairs this cycle
+  /// in: non-null only at the first force evaluation of a fresh run (cycle 0, t = 0): force()
+  /// fills it (reading only: the forces are the same with or without it). Ignored elsewhere.
+  InitialPenetration* initial = nullptr;
 };
 
 class Contact {

@@ -17,6 +17,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "contact/initial_penetration.h"
 #include "contact/segment_orientation.h"
 #include "contact/side_energy.h"
 #include "contact/surfaces.h"
@@ -150,8 +151,10 @@ struct Solver::Impl {
     // book_first_half_step.
     std::vector<std::pair<int64_t, double>> f0;
     SurfaceOrientation orient_a, orient_b;  // oriented types: ORIEN's reorientation of shells
+    bool initial_checked = false;  // its penetrations at t = 0 were measured (once per run)
   };
   std::vector<ContactRun> contacts;
+  std::vector<std::string> run_warnings;  // warnings of the run itself (RunResult::warnings)
   std::vector<double> f_con;           // contact forces of this cycle [3n]
   double contact_dt = std::numeric_limits<double>::infinity();
   int64_t contact_dt_id = 0;
@@ -1823,7 +1826,21 @@ Status Solver::Impl::contact_forces(std::string& why) {
     const bool first_half = cycle == 0 && dt_prev == 0.0;
     std::vector<double> f_before;
     if (first_half) f_before = f_con;
+    // Initial penetrations, measured by the force itself at t = 0 (reading only), once.
+    InitialPenetration initial;
+    const bool measure = first_half && !c.initial_checked;
+    if (measure) st.initial = &initial;
     if (s == Status::ok) s = c.contact->force(st);
+    if (measure && s == Status::ok) {
+      c.initial_checked = true;
+      const std::string w = initial_penetration_warning(
+          *c.def, initial, c.surf_a, c.has_b ? &c.surf_b : nullptr, node_ids,
+          [this](int32_t gi, int64_t e) { return groups[gi].ids[e]; });
+      if (!w.empty()) {
+        std::fprintf(stderr, "weft: warning: %s\n", w.c_str());
+        run_warnings.push_back(w);
+      }
+    }
     if (first_half) {
       c.f0.clear();
       for (int64_t j = 0; j < 3 * nn; ++j)
@@ -2703,6 +2720,7 @@ RunResult Solver::run() {
   I.timing.cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   res.timing = I.timing;
   I.memory_use(res.bytes_per_node, res.bytes_per_element, res.good_state_bytes_per_element);
+  res.warnings = I.run_warnings;
   return res;
 }
 

@@ -62,6 +62,9 @@ struct Energies {
 struct RunResult {
   enum class Status { completed, failed, interrupted } status = Status::completed;
   std::string message;
+  // Warnings of the run (also printed to stderr as "weft: warning: ..."): a contact that
+  // starts penetrated (contact/initial_penetration.h).
+  std::vector<std::string> warnings;
   int64_t cycles = 0;
   double time = 0.0;
   Energies energies;

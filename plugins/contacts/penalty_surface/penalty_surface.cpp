@@ -1386,6 +1386,7 @@ class PenaltySurface final : public weft::Contact {
     s.stable_dt = stable;
     for (int c = 0; c < 3; ++c) s.resultant[c] = res[c];
     s.active_pairs = active;
+    if (s.initial) measure_initial(x, *s.initial);
     if (!std::isfinite(energy)) return weft::Status::failed;
     return weft::Status::ok;
   }
@@ -1844,6 +1845,43 @@ class PenaltySurface final : public weft::Contact {
     std::atomic<int64_t> force_relisted{0};
   } stats_;
   // force(): what each slave node gives the model this cycle, summed in node order.
+  // Depths up to this fraction of the contact thickness (of the segment's size where the
+  // thickness is 0: solid faces) are round-off of touching surfaces, not initial penetrations.
+  static constexpr double kInitialFloor = 1e-9;
+  // ContactStep::initial (the core asks at t = 0 only): the penetrations this force() call
+  // pushes, read from the records it has just written (in contact: Slave::gap and segment),
+  // in node order; the deepest is the first of the largest. Reads only.
+  void measure_initial(const double* x, weft::InitialPenetration& ip) const {
+    ip = weft::InitialPenetration{};
+    ip.measured = true;
+    ip.floor_fraction = kInitialFloor;
+    for (const Pass& p : passes_) {
+      const weft::ContactSurface& ss = surf_[p.slave];
+      const weft::ContactSurface& m = surf_[p.master];
+      weft::InitialPenetration::Side& side = ip.side[p.slave];
+      for (int32_t k = p.first; k < p.first + p.count; ++k) {
+        if (!out_[k].contact) continue;
+        const Slave& sl = slaves_[k];
+        const double depth = sl.gap - sl.g_offset;
+        const double t_seg = m.thickness ? m.thickness[sl.segment] : 0.0;
+        const double tc =
+            0.5 * contact_thickness(p.master, t_seg, seg_cap(p.master, sl.segment)) +
+            0.5 * contact_thickness(p.slave, ss.node_thickness ? ss.node_thickness[sl.local] : 0.0,
+                                    node_cap(p.slave, sl.local));
+        const double scale =
+            tc > 0.0 ? tc : std::sqrt(segment_area(x, m.segments + 4 * sl.segment));
+        if (!(depth > kInitialFloor * scale)) continue;
+        ++side.count;
+        if (depth > side.depth) {
+          side.depth = depth;
+          side.thickness = tc;
+          side.node = sl.node;
+          side.segment = sl.segment;
+        }
+      }
+    }
+  }
+
   struct SlaveOut {
     V3 f;                 // force on the node (contact)
     double shape[4];      // N_i of its contact point on segment Slave::segment (contact)

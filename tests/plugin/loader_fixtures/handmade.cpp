@@ -1,5 +1,6 @@
 // Hand-written entry points with a wrong ABI version, a foreign SDK tag or a missing symbol,
-// selected by FIXTURE_KIND at compile time.
+// selected by FIXTURE_KIND at compile time. The foreign-tag one carries the current ABI version
+// (WEFT_ABI_VERSION), so that the tag is what the loader refuses.
 #include <cstddef>
 #include <cstdint>
 
@@ -17,7 +18,7 @@ __attribute__((visibility("default"))) const weft_plugin_v1* weft_plugin_entry()
 }
 #elif FIXTURE_KIND == 2
 __attribute__((visibility("default"))) const weft_plugin_v1* weft_plugin_entry() {
-  static const weft_plugin_v1 d{2u, sizeof(weft_plugin_v1), "weft-0.0.0/othercc/otherlib/c++17",
+  static const weft_plugin_v1 d{3u, sizeof(weft_plugin_v1), "weft-0.0.0/othercc/otherlib/c++17",
                                 "badtag", "1", &noop};
   return &d;
 }
