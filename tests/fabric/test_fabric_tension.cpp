@@ -7,44 +7,25 @@
 #include <gtest/gtest.h>
 
 #include "deck_builder.h"
+#include "strip_2x2_recipe.h"
 #include "tension.h"
 
 namespace wf = weft::fabric;
 using weft::testing::plugins;
 
-namespace {
 // Woven and pulled under the recipe default SSTHK 0 (LS-DYNA's). Until weaver version 4 this
 // strip's run stopped at cycle 53 on the energy check (contact 1 made energy): the weaver had
 // removed its initial penetrations against the 0.4 x edge caps of the geometry before the
 // removal moved the nodes, so it started with 32 nodes up to 3.1e-7 m deep under its own
 // contact (tests/weave/test_weave_rest.cpp); the test was pinned to SSTHK 1 meanwhile.
-const char* kStrip = R"(
-[layer]
-name = "strip_2x2"
-[weave]
-symmetry = "quarter"
-yarns = 2
-elements_per_pitch = 4
-strips = 2
-[yarn]
-failure_law = "yarn_elastic_brittle"
-failure_strain = 0.04
-[contact]
-sfs = 0.1
-friction = 0.2
-[membrane]
-extent = 0.004
-[relax]
-tolerance = 3e-4
-)";
-}  // namespace
 
 TEST(Tension, strip_decrimps_then_fails_above_the_yarn_failure_strain) {
   wf::TensionOptions o;
   o.max_elongation = 0.07;
   o.samples = 140;
   o.strain_rate = 7906.0 / 2e-3 / 4000.0;  // 4000 transits of the 2 mm half-length per unit strain
-  const wf::TensionResult r = wf::run_tension(kStrip, "strip_2x2.toml", o, plugins());
+  const wf::TensionResult r = wf::run_tension(weft::testing::strip_2x2_recipe_failing_at(0.04), "strip_2x2.toml", o,
+                                              plugins());
   std::printf("crimp %.4f, fails at elongation %.4f, sigma/E there %.4f, max KE/IE loaded %.3g, %lld cycles\n",
               r.crimp_warp, r.failure_elongation, r.sigma_over_e_at_failure, r.max_ke_over_ie,
               static_cast<long long>(r.cycles));

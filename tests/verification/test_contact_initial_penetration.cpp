@@ -29,30 +29,12 @@
 
 #include "deck_builder.h"
 #include "run_deck.h"
+#include "two_blocks_deck.h"
 
 namespace {
 
-using weft::testing::DeckBuilder;
-
 // The upper block's bottom at z = -gap below the lower block's top (gap < 0: above it).
-std::string blocks(double gap) {
-  DeckBuilder d;
-  d.line("*KEYWORD").line("*CONTROL_TERMINATION").line("4e-6,0");
-  d.line("*DATABASE_GLSTAT").line("1e-12").line("*DATABASE_SLEOUT").line("1e-12");
-  d.line("*PART").line("upper").line("1,1,1,0,1").line("*PART").line("lower").line("2,1,1,0,1");
-  d.line("*SECTION_SOLID").line("1,1");
-  d.line("*HOURGLASS").line("1,4,0.05");
-  d.line("*MAT_ELASTIC").line("1,7800,200e9,0.3");
-  d.brick(2, 2, 1, 4e-3, 4e-3, 2e-3, 1, 1, 1, -2e-3, -2e-3, -gap);
-  d.brick(3, 3, 1, 6e-3, 6e-3, 2e-3, 2, 101, 101, -3e-3, -3e-3, -2e-3);
-  std::vector<int> base;
-  for (int k = 0; k < 16; ++k) base.push_back(101 + k);
-  d.node_set(1, base).line("*BOUNDARY_SPC_SET").line("1,0,1,1,1");
-  d.line("*CONTACT_AUTOMATIC_SURFACE_TO_SURFACE_ID").line("7,two blocks");
-  d.line("1,2,3,3").line("0.0,0.0").line("1.0,1.0");
-  d.line("*END");
-  return d.text();
-}
+std::string blocks(double gap) { return weft::testing::two_blocks_deck(gap, 0.0, "7,two blocks"); }
 
 std::vector<std::string> glstat_rows(const std::filesystem::path& dir) {
   std::ifstream in(dir / "glstat.csv");

@@ -33,6 +33,7 @@
 
 #include "deck_builder.h"
 #include "run_deck.h"
+#include "two_blocks_deck.h"
 #include "io/keyword_reader.h"
 
 namespace {
@@ -141,22 +142,7 @@ TEST(EnergyFirstCycle, plate_impact_deck_with_the_ball_moved_along_x_runs_to_its
 TEST(EnergyFirstCycle, contact_force_of_an_initial_penetration_is_booked_over_the_half_step) {
   for (double vz : {0.0, -5.0}) {
     SCOPED_TRACE("vz " + std::to_string(vz));
-    DeckBuilder d;
-    d.line("*KEYWORD").line("*CONTROL_TERMINATION").line("4e-6,0");
-    d.line("*DATABASE_GLSTAT").line("1e-12").line("*DATABASE_SLEOUT").line("1e-12");
-    d.line("*PART").line("upper").line("1,1,1,0,1").line("*PART").line("lower").line("2,1,1,0,1");
-    d.line("*SECTION_SOLID").line("1,1");
-    d.line("*HOURGLASS").line("1,4,0.05");
-    d.line("*MAT_ELASTIC").line("1,7800,200e9,0.3");
-    d.brick(2, 2, 1, 4e-3, 4e-3, 2e-3, 1, 1, 1, -2e-3, -2e-3, -1e-5);
-    d.brick(3, 3, 1, 6e-3, 6e-3, 2e-3, 2, 101, 101, -3e-3, -3e-3, -2e-3);
-    std::vector<int> base;
-    for (int k = 0; k < 16; ++k) base.push_back(101 + k);  // z = -2 mm: the lower block's base
-    d.node_set(1, base).line("*BOUNDARY_SPC_SET").line("1,0,1,1,1");
-    if (vz != 0.0) d.fmt("*INITIAL_VELOCITY_GENERATION\n1,2,0,0,0,%g\n0,0,0,0,0,0", vz);
-    d.line("*CONTACT_AUTOMATIC_SURFACE_TO_SURFACE").line("1,2,3,3").line("0.0,0.0").line("1.0,1.0");
-    d.line("*END");
-    const auto run = weft::testing::run_deck(d.text(), "energy_first_cycle_contact");
+    const auto run = weft::testing::run_deck(weft::testing::two_blocks_deck(1e-5, vz), "energy_first_cycle_contact");
     ASSERT_EQ(run.result.status, weft::RunResult::Status::completed);
     const auto& dir = run.dir;
     std::vector<std::string> cols, scols;

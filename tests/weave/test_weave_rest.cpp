@@ -16,34 +16,12 @@
 #include "io/keyword_reader.h"
 #include "plugin/loader.h"
 #include "time/solver.h"
+#include "deck_builder.h"
+#include "strip_2x2_recipe.h"
 #include "weaver.h"
 
-namespace {
-
-std::shared_ptr<weft::Registry> plugins() {
-  static auto reg = weft::load_registry({WEFT_PLUGIN_BUILD_DIR});
-  return reg;
-}
-
-// The strip of tests/fabric/test_fabric_tension.cpp at the recipe default SSTHK 0.
-const char* kStrip = R"(
-[layer]
-name = "strip_2x2"
-[weave]
-symmetry = "quarter"
-yarns = 2
-elements_per_pitch = 4
-strips = 2
-[contact]
-sfs = 0.1
-friction = 0.2
-[membrane]
-extent = 0.004
-[relax]
-tolerance = 3e-4
-)";
-
-}  // namespace
+using weft::testing::kStrip2x2Recipe;
+using weft::testing::plugins;
 
 // The layer as written (patch, membrane, tie, yarn contact and its *CONTROL_CONTACT SSTHK 0),
 // with no load, for 200 cycles: nothing may move and the yarn contact may make no energy. The
@@ -52,7 +30,7 @@ tolerance = 3e-4
 TEST(WeaveRest, a_layer_woven_under_ssthk_0_starts_at_rest_under_its_own_contact) {
   weft::weave::WeaveOptions o;
   o.registry = plugins();
-  const weft::weave::WovenLayer L = weft::weave::weave(kStrip, "strip_2x2.toml", o);
+  const weft::weave::WovenLayer L = weft::weave::weave(kStrip2x2Recipe, "strip_2x2.toml", o);
   const auto& rep = L.meta["report"];
   ASSERT_EQ(rep["ssthk"].get<int>(), 0);
   EXPECT_EQ(rep["max_penetration"].get<double>(), 0.0);

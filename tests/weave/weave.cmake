@@ -7,3 +7,4 @@ weft_add_test(NAME test_weave_ssthk LABEL weave SOURCES ${CMAKE_CURRENT_LIST_DIR
 # A layer woven under SSTHK 0 starts at rest under its own contact (no initial penetration left
 # by caps made before the removal moved the nodes; issue 11), about 1 s.
 weft_add_test(NAME test_weave_rest LABEL weave SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_weave_rest.cpp LIBS weft-weave)
+target_include_directories(test_weave_rest PRIVATE ${PROJECT_SOURCE_DIR}/tests/verification)
