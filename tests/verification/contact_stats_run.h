@@ -42,4 +42,16 @@ inline StatsRun run_with_contact_stats(const weft::Model& model, std::shared_ptr
   return out;
 }
 
+// Two ends of the same deck under two contact settings (or thread counts) bit for bit: the
+// sliding energy, every position and every velocity. End: any struct with sliding, x and v.
+template <class End>
+void expect_same_end(const End& a, const End& b, const char* what) {
+  EXPECT_EQ(a.sliding, b.sliding) << what;
+  ASSERT_EQ(a.x.size(), b.x.size()) << what;
+  for (size_t i = 0; i < a.x.size(); ++i) {
+    ASSERT_EQ(a.x[i], b.x[i]) << what << ", dof " << i;
+    ASSERT_EQ(a.v[i], b.v[i]) << what << ", dof " << i;
+  }
+}
+
 }  // namespace weft::testing

@@ -56,14 +56,7 @@ End run(weft::Model model, bool incremental, int threads) {
   return e;
 }
 
-void expect_same(const End& a, const End& b, const char* what) {
-  EXPECT_EQ(a.sliding, b.sliding) << what;
-  ASSERT_EQ(a.x.size(), b.x.size()) << what;
-  for (size_t i = 0; i < a.x.size(); ++i) {
-    ASSERT_EQ(a.x[i], b.x[i]) << what << ", dof " << i;
-    ASSERT_EQ(a.v[i], b.v[i]) << what << ", dof " << i;
-  }
-}
+void expect_same(const End& a, const End& b, const char* what) { weft::testing::expect_same_end(a, b, what); }
 
 [[maybe_unused]] void compare(const weft::Model& model) {
   const End ref = run(model, false, 1);

@@ -49,14 +49,7 @@ End run(weft::Model model, bool warm, int threads) {
   return e;
 }
 
-void expect_same(const End& a, const End& b, const char* what) {
-  EXPECT_EQ(a.sliding, b.sliding) << what;
-  ASSERT_EQ(a.x.size(), b.x.size()) << what;
-  for (size_t i = 0; i < a.x.size(); ++i) {
-    ASSERT_EQ(a.x[i], b.x[i]) << what << ", dof " << i;
-    ASSERT_EQ(a.v[i], b.v[i]) << what << ", dof " << i;
-  }
-}
+void expect_same(const End& a, const End& b, const char* what) { weft::testing::expect_same_end(a, b, what); }
 
 TEST(ContactWarmOrder, jittered_layers_choose_the_same_segments_in_either_order) {
   weft::Model model = weft::read_deck_text(weft::bench::bullet_deck(3, 60, true, nullptr, 0.0),
