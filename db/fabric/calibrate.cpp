@@ -13,8 +13,8 @@ Comparison compare(const ImpactRun& model, const ImpactRun& ref, const CompareOp
   double* out[4] = {&c.cwpe.x_x, &c.cwpe.x_z, &c.cwpe.xy_x, &c.cwpe.xy_z};
   for (int k = 0; k < 4; ++k) {
     const double level = comps[k] == 0 ? o.level_x : o.level_z;
-    c.p[k] = run_profile(model, dirs[k], comps[k], level);
-    c.ref[k] = run_profile(ref, dirs[k], comps[k], level);
+    c.p[k] = run_profile(model, dirs[k], comps[k], level, o.speed);
+    c.ref[k] = run_profile(ref, dirs[k], comps[k], level, o.speed);
     *out[k] = cwpe(c.p[k], c.ref[k]);
   }
   c.t_fail = model.t_fail;

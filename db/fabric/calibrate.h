@@ -21,6 +21,7 @@ struct CompareOptions {
   double level_x = 1e-6;  // x-displacement level of the longitudinal arrival [m]
   double level_z = 1e-4;  // z-displacement level of the transverse arrival [m]
   double weight = 1.0;    // on the relative failure-time difference in the objective
+  SpeedOptions speed;     // how v(s) is estimated from the arrivals (the study's: successive)
 };
 
 struct Comparison {

@@ -276,10 +276,10 @@ ImpactRun run_impact(const LayerInput& layer, const MembraneRatios* ratios, cons
   return run;
 }
 
-SpeedProfile run_profile(const ImpactRun& r, LineSpec::Dir dir, int comp, double level) {
+SpeedProfile run_profile(const ImpactRun& r, LineSpec::Dir dir, int comp, double level, const SpeedOptions& o) {
   std::vector<const NodeHistory*> nodes;
   for (int64_t id : dir == LineSpec::Dir::x ? r.line_x : r.line_xy) nodes.push_back(&r.hist.at(id));
-  return speed_profile(nodes, dir, comp, level);
+  return speed_profile(nodes, dir, comp, level, o);
 }
 
 }  // namespace weft::fabric

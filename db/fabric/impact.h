@@ -78,6 +78,6 @@ ImpactRun run_impact(const LayerInput& layer, const MembraneRatios* ratios, cons
                      std::shared_ptr<const Registry> registry, const std::string& out_dir);
 
 // The speed profile of one line and component (0 x, 2 z) from a run's histories.
-SpeedProfile run_profile(const ImpactRun& r, LineSpec::Dir dir, int comp, double level);
+SpeedProfile run_profile(const ImpactRun& r, LineSpec::Dir dir, int comp, double level, const SpeedOptions& o = {});
 
 }  // namespace weft::fabric

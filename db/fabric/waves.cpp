@@ -179,7 +179,8 @@ double SpeedProfile::mean() const {
   return a / (s.back() - s.front());
 }
 
-SpeedProfile speed_profile(const std::vector<const NodeHistory*>& nodes, LineSpec::Dir dir, int comp, double level) {
+SpeedProfile speed_profile(const std::vector<const NodeHistory*>& nodes, LineSpec::Dir dir, int comp, double level,
+                           const SpeedOptions& o) {
   if (comp < 0 || comp > 2) throw WaveError("speed_profile: component must be 0 (x), 1 (y) or 2 (z)");
   if (!(level > 0)) throw WaveError("speed_profile: the displacement level must be > 0");
   std::vector<double> s, t;
@@ -203,6 +204,58 @@ SpeedProfile speed_profile(const std::vector<const NodeHistory*>& nodes, LineSpe
   if (s.size() < 2)
     throw WaveError("speed_profile: the level " + std::to_string(level) + " m reached " + std::to_string(s.size()) +
                     " node(s) of the line; at least 2 are needed (lower the level or run longer)");
+  return speed_from_arrivals(ids, s, t, o, unreached);
+}
+
+SpeedFit parse_speed_fit(const std::string& s) {
+  if (s == "successive") return SpeedFit::successive;
+  if (s == "least-squares") return SpeedFit::least_squares;
+  if (s == "theil-sen") return SpeedFit::theil_sen;
+  throw WaveError("speed estimator '" + s + "': expected successive, least-squares or theil-sen");
+}
+const char* to_string(SpeedFit f) {
+  switch (f) {
+    case SpeedFit::successive: return "successive";
+    case SpeedFit::least_squares: return "least-squares";
+    case SpeedFit::theil_sen: return "theil-sen";
+  }
+  return "?";
+}
+
+namespace {
+
+// Slope dt/ds of stations a..b (inclusive) by the chosen fit.
+double window_slope(const std::vector<double>& s, const std::vector<double>& t, size_t a, size_t b, SpeedFit f) {
+  if (f == SpeedFit::least_squares) {
+    double ms = 0.0, mt = 0.0;
+    for (size_t k = a; k <= b; ++k) ms += s[k], mt += t[k];
+    ms /= static_cast<double>(b - a + 1);
+    mt /= static_cast<double>(b - a + 1);
+    double num = 0.0, den = 0.0;
+    for (size_t k = a; k <= b; ++k) num += (s[k] - ms) * (t[k] - mt), den += (s[k] - ms) * (s[k] - ms);
+    return num / den;
+  }
+  std::vector<double> sl;
+  for (size_t i = a; i <= b; ++i)
+    for (size_t j = i + 1; j <= b; ++j) sl.push_back((t[j] - t[i]) / (s[j] - s[i]));
+  std::sort(sl.begin(), sl.end());
+  const size_t m = sl.size();
+  return m % 2 ? sl[m / 2] : 0.5 * (sl[m / 2 - 1] + sl[m / 2]);
+}
+
+}  // namespace
+
+SpeedProfile speed_from_arrivals(const std::vector<int64_t>& ids, const std::vector<double>& s,
+                                 const std::vector<double>& t, const SpeedOptions& o, int unreached) {
+  if (s.size() != t.size() || (!ids.empty() && ids.size() != s.size()))
+    throw WaveError("speed_from_arrivals: s, arrival and node lists differ in length");
+  if (s.size() < 2)
+    throw WaveError("speed_profile: the level reached " + std::to_string(s.size()) +
+                    " node(s) of the line; at least 2 are needed (lower the level or run longer)");
+  for (size_t k = 1; k < s.size(); ++k)
+    if (!(s[k] > s[k - 1])) throw WaveError("speed_from_arrivals: s does not increase at station " + std::to_string(k));
+  if (o.fit != SpeedFit::successive && o.half_window < 1)
+    throw WaveError("speed estimator " + std::string(to_string(o.fit)) + ": the half window must be >= 1 station");
   SpeedProfile p;
   p.unreached = unreached;
   const size_t n = s.size();
@@ -212,15 +265,24 @@ SpeedProfile speed_profile(const std::vector<const NodeHistory*>& nodes, LineSpe
     p.segment_v[k] = dt > 0 ? (s[k + 1] - s[k]) / dt : kNaN;
   }
   for (size_t k = 0; k < n; ++k) {
-    double sum = 0.0;
-    int m = 0;
-    if (k > 0 && std::isfinite(p.segment_v[k - 1])) sum += p.segment_v[k - 1], ++m;
-    if (k + 1 < n && std::isfinite(p.segment_v[k])) sum += p.segment_v[k], ++m;
-    if (!m) continue;
-    p.ids.push_back(ids[k]);
+    double vk = kNaN;
+    if (o.fit == SpeedFit::successive) {
+      double sum = 0.0;
+      int m = 0;
+      if (k > 0 && std::isfinite(p.segment_v[k - 1])) sum += p.segment_v[k - 1], ++m;
+      if (k + 1 < n && std::isfinite(p.segment_v[k])) sum += p.segment_v[k], ++m;
+      if (m) vk = sum / m;
+    } else {
+      const size_t w = static_cast<size_t>(o.half_window);
+      const size_t a = k >= w ? k - w : 0, b = std::min(n - 1, k + w);
+      const double slope = window_slope(s, t, a, b, o.fit);
+      if (slope > 0 && std::isfinite(slope)) vk = 1.0 / slope;
+    }
+    if (!std::isfinite(vk)) continue;
+    p.ids.push_back(ids.empty() ? static_cast<int64_t>(k) : ids[k]);
     p.s.push_back(s[k]);
     p.arrival.push_back(t[k]);
-    p.v.push_back(sum / m);
+    p.v.push_back(vk);
   }
   if (p.s.size() < 2)
     throw WaveError("speed_profile: fewer than 2 nodes of the line have a usable arrival-time difference");

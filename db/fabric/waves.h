@@ -55,6 +55,25 @@ struct Candidate {
 // skipped; fewer than 3 stations is an error naming the line).
 std::vector<int64_t> line_nodes(const std::vector<Candidate>& nodes, const LineSpec& line);
 
+// How the speed at a station is estimated from the arrival times t(s) of the reached stations.
+//  successive: the study's (section 2.3): ds/dt of each pair of successive stations, averaged at
+//    a station over its two segments (a segment whose times do not increase has no speed).
+//  least_squares: 1 / the least-squares slope dt/ds of the stations k - w .. k + w (clipped at
+//    the ends of the line).
+//  theil_sen: 1 / the median of the pairwise slopes (t_j - t_i) / (s_j - s_i), i < j, of the
+//    stations k - w .. k + w (the Theil-Sen slope). With w = 1 the successive estimator's two
+//    segments are among its three pairs; a larger window averages ds/dt over more pairs, and
+//    the median ignores a station whose arrival is out of line with its neighbours (one such
+//    station in a window of 5 leaves the slope of the others exact).
+// A fitted station whose slope is not > 0 has no speed and is left out of the profile.
+enum class SpeedFit { successive, least_squares, theil_sen };
+SpeedFit parse_speed_fit(const std::string& s);  // "successive", "least-squares" or "theil-sen"
+const char* to_string(SpeedFit f);
+struct SpeedOptions {
+  SpeedFit fit = SpeedFit::successive;
+  int half_window = 2;  // w of the fitted estimators (>= 1)
+};
+
 struct SpeedProfile {
   std::vector<int64_t> ids;
   std::vector<double> s;        // path coordinate of each node [m]
@@ -69,7 +88,14 @@ struct SpeedProfile {
 // (0 x, 1 y, 2 z) at level. Stops at the first node the level never reaches. A segment whose
 // arrival times do not increase (the wave's numerical precursor reached both at once) has no
 // speed; a node without any usable segment is left out. Fewer than 2 nodes reached: error.
-SpeedProfile speed_profile(const std::vector<const NodeHistory*>& nodes, LineSpec::Dir dir, int comp, double level);
+SpeedProfile speed_profile(const std::vector<const NodeHistory*>& nodes, LineSpec::Dir dir, int comp, double level,
+                           const SpeedOptions& o = {});
+
+// The same from the arrival times already measured (s increasing, one per reached station;
+// ids may be empty): what speed_profile does after the arrivals, so that a stored profile
+// can be re-estimated without the run.
+SpeedProfile speed_from_arrivals(const std::vector<int64_t>& ids, const std::vector<double>& s,
+                                 const std::vector<double>& t, const SpeedOptions& o = {}, int unreached = 0);
 
 // CWPE = integral |v - v_ref| ds / integral |v| ds over the part of the path both profiles
 // cover (the study's definition, section 2.3: the denominator is the model's own speed v, not

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <regex>
 #include <sstream>
 
 #include "calibrate.h"
+#include "store.h"
 #include "tension.h"
 #include "io/keyword_reader.h"
 #include "waves.h"
@@ -47,10 +47,18 @@ LoadedRun load_run(const std::string& deck, const std::string& nodout, const wef
   return r;
 }
 
-wf::SpeedProfile profile_of(const LoadedRun& r, const wf::LineSpec& line, int comp, double level) {
+wf::SpeedOptions speed_options(const FabricCommands& c) {
+  wf::SpeedOptions o;
+  o.fit = wf::parse_speed_fit(c.speed);
+  o.half_window = c.half_window;
+  return o;
+}
+
+wf::SpeedProfile profile_of(const LoadedRun& r, const wf::LineSpec& line, int comp, double level,
+                            const wf::SpeedOptions& so) {
   std::vector<const wf::NodeHistory*> nodes;
   for (int64_t id : wf::line_nodes(r.cand, line)) nodes.push_back(&r.hist.at(id));
-  return wf::speed_profile(nodes, line.dir, comp, level);
+  return wf::speed_profile(nodes, line.dir, comp, level, so);
 }
 
 json profile_json(const wf::SpeedProfile& p) {
@@ -114,42 +122,6 @@ json comparison_json(const wf::MembraneRatios& r, const wf::Comparison& c) {
           {"profiles", prof}};
 }
 
-// The chosen constants go into the stored layer: the membrane material, the recipe's
-// [membrane] ratios (a rebuild weaves them) and the report (how they were found).
-void store_constants(weft::db::LayerStore& store, const std::string& name, const wf::MembraneRatios& r,
-                     const json& how) {
-  weft::db::Layer l = store.get(name);
-  const wf::LayerInput in{name, "", l.report, l.recipe};
-  const wf::MembraneConstants m = wf::membrane_constants(in, r);
-  int n = 0;
-  for (auto& mat : l.model.materials)
-    if (mat.keyword == "*MAT_ORTHOTROPIC_ELASTIC" || mat.keyword == "*MAT_002") {
-      mat.fields.set("RO", m.rho);
-      mat.fields.set("EA", m.E);
-      mat.fields.set("EB", m.E);
-      mat.fields.set("GAB", m.G);
-      ++n;
-    }
-  if (n != 1) throw wf::WaveError("layer " + name + ": expected one membrane material, found " + std::to_string(n));
-  auto set_key = [&](const std::string& key, double v) {
-    const std::regex re("(^|\\n)(" + key + "\\s*=\\s*)[^\\n#]*");
-    char b[64];
-    std::snprintf(b, sizeof b, "%.6g", v);
-    std::smatch m;
-    if (!std::regex_search(l.recipe, m, re))
-      throw wf::WaveError("layer " + name + ": the recipe has no '" + key + "' line to update (add it to [membrane])");
-    l.recipe = m.prefix().str() + m[1].str() + m[2].str() + b + m.suffix().str();
-  };
-  set_key("density_ratio", r.density);
-  set_key("modulus_ratio", r.modulus);
-  set_key("shear_ratio", r.shear);
-  l.report["membrane"]["density"] = m.rho;
-  l.report["membrane"]["E"] = m.E;
-  l.report["membrane"]["G"] = m.G;
-  l.report["membrane_calibration"] = how;
-  store.put_layer(l, true);
-}
-
 void run_calibrate(const FabricCommands& c, const std::string& db_path, const weft::db::Plugins& plugins,
                    bool as_json) {
   namespace fs = std::filesystem;
@@ -161,7 +133,7 @@ void run_calibrate(const FabricCommands& c, const std::string& db_path, const we
   io.end_time = c.end_time;
   io.friction = c.friction;
   io.threads = c.threads;
-  wf::CompareOptions co{c.level_x, c.level_z, c.weight};
+  wf::CompareOptions co{c.level_x, c.level_z, c.weight, speed_options(c)};
   fs::create_directories(c.out);
   const auto w0 = std::chrono::steady_clock::now();
   wf::ImpactRun rref;
@@ -226,7 +198,7 @@ void run_calibrate(const FabricCommands& c, const std::string& db_path, const we
   json j = {{"patch", patch.name}, {"reference", ref.name}, {"velocity", c.velocity}, {"end_time", c.end_time},
             {"friction_bullet_yarn", c.friction}, {"level_x", c.level_x}, {"level_z", c.level_z},
             {"objective", "cwpe_x_x + cwpe_x_z + cwpe_xy_x + cwpe_xy_z + weight * |t_fail - t_fail_ref| / t_fail_ref"},
-            {"weight", c.weight}, {"study", {{"x_x", 0.19}, {"x_z", 0.068}, {"xy_x", 0.35}, {"xy_z", 0.16}}},
+            {"weight", c.weight}, {"speed", {{"fit", c.speed}, {"half_window", c.half_window}}}, {"study", {{"x_x", 0.19}, {"x_z", 0.068}, {"xy_x", 0.35}, {"xy_z", 0.16}}},
             {"start", comparison_json(evals[0].r, evals[0].c)}, {"best", comparison_json(evals[best].r, evals[best].c)},
             {"evaluations", evals.size()}, {"reference_wall_s", rref.wall_s}, {"wall_s", wall}};
   std::ofstream(c.out + "/calibration.json") << j.dump(2) << "\n";
@@ -244,8 +216,9 @@ void run_calibrate(const FabricCommands& c, const std::string& db_path, const we
     std::printf("wall time %.1f s (reference run %.1f s); results in %s/\n", wall, rref.wall_s, c.out.c_str());
   }
   if (c.store) {
-    store_constants(store, patch.name, evals[best].r,
+    wf::store_membrane_constants(store, patch.name, evals[best].r,
                     {{"reference", ref.name}, {"objective", evals[best].c.objective}, {"evaluations", evals.size()},
+                     {"speed", j["speed"]}, {"ratios", j["best"]["ratios"]},
                      {"cwpe", j["best"]["cwpe"]}, {"t_fail", evals[best].c.t_fail}, {"t_fail_ref", evals[best].c.t_fail_ref}});
     std::printf("stored the ratios with layer '%s' (membrane material, recipe [membrane], report)\n", patch.name.c_str());
   }
@@ -260,13 +233,14 @@ void run_waves(const FabricCommands& c, const weft::db::Plugins& plugins, bool a
   line.tolerance = 0.3 * c.spacing;
   const int comp = component_of(c.component);
   const LoadedRun a = load_run(c.deck, c.nodout, *plugins.registry);
-  const wf::SpeedProfile p = profile_of(a, line, comp, c.level);
+  const wf::SpeedOptions so = speed_options(c);
+  const wf::SpeedProfile p = profile_of(a, line, comp, c.level, so);
   json j = {{"line", c.line}, {"component", c.component}, {"level", c.level}, {"model", profile_json(p)}};
   wf::SpeedProfile q;
   const bool with_ref = !c.ref_nodout.empty();
   if (with_ref) {
     const LoadedRun b = load_run(c.ref_deck.empty() ? c.deck : c.ref_deck, c.ref_nodout, *plugins.registry);
-    q = profile_of(b, line, comp, c.level);
+    q = profile_of(b, line, comp, c.level, so);
     j["reference"] = profile_json(q);
     j["cwpe"] = wf::cwpe(p, q);
   }
@@ -280,6 +254,47 @@ void run_waves(const FabricCommands& c, const weft::db::Plugins& plugins, bool a
     std::printf("%lld,%.6g,%.6g,%.6g\n", static_cast<long long>(p.ids[k]), p.s[k], p.arrival[k], p.v[k]);
   std::printf("# mean %.1f m/s; %d station(s) not reached\n", p.mean(), p.unreached);
   if (with_ref) std::printf("# reference mean %.1f m/s; CWPE %.4f\n", q.mean(), wf::cwpe(p, q));
+}
+
+// The CWPE of a calibration.json's start and best again from its stored arrivals under another
+// speed estimator (no run): the stored profile keeps only the stations the successive
+// estimator gave a speed, so a station it dropped (no increasing neighbour) is missing here too.
+void run_reestimate(const FabricCommands& c, bool as_json) {
+  const wf::SpeedOptions so = speed_options(c);
+  const char* names[4] = {"x_x", "x_z", "xy_x", "xy_z"};
+  json all = json::array();
+  for (const std::string& path : c.calibration_json) {
+    std::ifstream in(path);
+    if (!in) throw wf::WaveError(path + ": cannot open");
+    const json j = json::parse(in);
+    json out = {{"file", path}, {"speed", {{"fit", c.speed}, {"half_window", c.half_window}}}};
+    for (const char* which : {"start", "best"}) {
+      const json& e = j.at(which);
+      json row = {{"ratios", e.at("ratios")}, {"stored_cwpe", e.at("cwpe")}, {"t_fail", e.at("t_fail")},
+                  {"t_fail_ref", e.at("t_fail_ref")}};
+      double sum = 0.0;
+      for (const char* n : names) {
+        auto prof = [&](const char* who) {
+          const json& p = e.at("profiles").at(n).at(who);
+          return wf::speed_from_arrivals(p.at("node").get<std::vector<int64_t>>(), p.at("s").get<std::vector<double>>(),
+                                         p.at("arrival").get<std::vector<double>>(), so);
+        };
+        const double v = wf::cwpe(prof("model"), prof("reference"));
+        row["cwpe"][n] = v;
+        sum += v;
+      }
+      row["cwpe_sum"] = sum;
+      out[which] = row;
+      if (!as_json)
+        std::printf("%s %s (%s, w %d): x_x %.3f  x_z %.3f  xy_x %.3f  xy_z %.3f  sum %.3f  (stored %.3f %.3f %.3f %.3f)\n",
+                    path.c_str(), which, c.speed.c_str(), c.half_window, row["cwpe"]["x_x"].get<double>(),
+                    row["cwpe"]["x_z"].get<double>(), row["cwpe"]["xy_x"].get<double>(), row["cwpe"]["xy_z"].get<double>(),
+                    sum, e["cwpe"]["x_x"].get<double>(), e["cwpe"]["x_z"].get<double>(), e["cwpe"]["xy_x"].get<double>(),
+                    e["cwpe"]["xy_z"].get<double>());
+    }
+    all.push_back(out);
+  }
+  if (as_json) std::cout << all.dump(2) << "\n";
 }
 
 std::string slurp(const std::string& path) {
@@ -351,6 +366,11 @@ const FabricCommands& add_fabric_commands(CLI::App& app) {
   c.waves->add_option("--from", c.from, "path coordinate of the first station [m]")->capture_default_str();
   c.waves->add_option("--to", c.to, "path coordinate of the last station [m]")->capture_default_str();
   c.waves->add_option("--spacing", c.spacing, "station spacing along x [m] (y = x: times sqrt 2)")->capture_default_str();
+  const char* speed_help = "speed estimator: theil-sen (median slope of arrival vs distance over 2 w + 1 stations), "
+                           "least-squares (the same, least-squares slope) or successive (the study's ds/dt between "
+                           "successive stations, averaged at a station)";
+  c.waves->add_option("--speed", c.speed, speed_help)->capture_default_str();
+  c.waves->add_option("--half-window", c.half_window, "w: stations either side of the fitted estimators' window")->capture_default_str();
 
   c.calibrate = app.add_subcommand("calibrate-membrane",
                                    "bullet impact on a patch + membrane layer and on a woven reference: CWPE, failure time, search of the membrane ratios");
@@ -367,6 +387,8 @@ const FabricCommands& add_fabric_commands(CLI::App& app) {
   c.calibrate->add_option("--level-z", c.level_z, "z-displacement level of the transverse arrival [m]")->capture_default_str();
   c.calibrate->add_option("--weight", c.weight, "objective weight of |t_fail - t_fail_ref| / t_fail_ref")->capture_default_str();
   c.calibrate->add_option("--threads", c.threads, "solver threads (0: OpenMP's default)")->capture_default_str();
+  c.calibrate->add_option("--speed", c.speed, speed_help)->capture_default_str();
+  c.calibrate->add_option("--half-window", c.half_window, "w: stations either side of the fitted estimators' window")->capture_default_str();
   c.calibrate->add_flag("--store", c.store, "store the best ratios with the patch layer");
   c.calibrate->add_flag("--nonlinear", c.nonlinear,
                         "de-crimping membrane (weft extension, orthotropic_elastic card 5): also search the crimp strain and "
@@ -374,6 +396,12 @@ const FabricCommands& add_fabric_commands(CLI::App& app) {
   c.calibrate->add_option("--start-nonlinear", c.start_nonlinear, "with --nonlinear: start crimp strain and low/full ratio")
       ->expected(2)->capture_default_str();
   c.calibrate->add_flag("--fix-linear", c.fix_linear, "with --nonlinear: hold density, modulus, shear at --start");
+
+  c.reestimate = app.add_subcommand("cwpe-profiles",
+                                    "CWPE of calibration.json files (start and best) again from their stored arrival times under --speed");
+  c.reestimate->add_option("calibration", c.calibration_json, "calibration.json files")->required();
+  c.reestimate->add_option("--speed", c.speed, speed_help)->capture_default_str();
+  c.reestimate->add_option("--half-window", c.half_window, "w: stations either side of the fitted estimators' window")->capture_default_str();
 
   c.tension = app.add_subcommand("tension", "warp strip tension of a woven recipe (study Fig. 3): sigma/E vs elongation per SFS, failure elongation");
   c.tension->add_option("recipe", c.recipe, "recipe TOML (quarter symmetry; the patch is the strip)")->required();
@@ -393,6 +421,10 @@ bool run_fabric_command(const FabricCommands& c, const std::string& db_path, con
   }
   if (c.calibrate && c.calibrate->parsed()) {
     run_calibrate(c, db_path, plugins, as_json);
+    return true;
+  }
+  if (c.reestimate && c.reestimate->parsed()) {
+    run_reestimate(c, as_json);
     return true;
   }
   if (c.tension && c.tension->parsed()) {

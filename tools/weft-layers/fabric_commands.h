@@ -15,6 +15,13 @@ struct FabricCommands {
   // waves
   std::string deck, nodout, ref_deck, ref_nodout, line = "x", component = "x";
   double level = 1e-6, from = 0.0, to = 25e-3, spacing = 1e-3;
+  // speed estimator of waves and calibrate-membrane (waves.h SpeedFit): theil-sen over 2 w + 1
+  // stations by default; "successive" is the study's ds/dt of successive stations
+  std::string speed = "theil-sen";
+  int half_window = 2;
+  // cwpe-profiles: calibration.json files whose stored arrivals are re-estimated
+  CLI::App* reestimate = nullptr;
+  std::vector<std::string> calibration_json;
   // calibrate-membrane
   std::string patch, reference, out = "calibration", reference_run;
   int max_evals = 0, threads = 0;
