@@ -25,7 +25,9 @@ void store_membrane_constants(weft::db::LayerStore& store, const std::string& na
   auto set_key = [&](const std::string& key, double v) {
     const std::regex re("(^|\\n)(" + key + "\\s*=\\s*)[^\\n#]*");
     char b[64];
-    std::snprintf(b, sizeof b, "%.6g", v);
+    // Full precision: a layer rebuilt from its stored recipe must get the stored card back
+    // (at 6 digits the calibrated best failed 0.7 us later).
+    std::snprintf(b, sizeof b, "%.17g", v);
     std::smatch mm;
     if (!std::regex_search(l.recipe, mm, re))
       throw WaveError("layer " + name + ": the recipe has no '" + key + "' line to update (add it to [membrane])");

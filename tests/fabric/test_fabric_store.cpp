@@ -53,7 +53,9 @@ TEST(MembraneStore, stored_constants_read_back_from_the_library) {
                           "/examples/woven_layer/calib_quarter_10x10.toml' > weave.log 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir + "/weave.log");
   const std::string name = "ct709_calib_quarter_10x10";
-  const wf::MembraneRatios r{0.712, 0.322, 0.0055};
+  // Ratios with more than 6 significant digits: the recipe must hold them to the last bit, so
+  // a rebuild from it makes the stored card again (a %.6g recipe fails the EXPECT_EQs below).
+  const wf::MembraneRatios r{0.79153867412345678, 0.11432718893212345, 0.012743396712345678};
   wf::MembraneConstants want;
   {
     LayerStore s(dir + "/l.db", plugins(), false);
@@ -77,9 +79,9 @@ TEST(MembraneStore, stored_constants_read_back_from_the_library) {
   EXPECT_NEAR(m->fields.get_or("EB", 0.0) / want.E, 1.0, 1e-12);
   EXPECT_NEAR(m->fields.get_or("GAB", 0.0) / want.G, 1.0, 1e-12);
   const weft::weave::Recipe rec = weft::weave::parse_recipe(l.recipe, "stored recipe");
-  EXPECT_NEAR(rec.density_ratio, r.density, 1e-9);
-  EXPECT_NEAR(rec.modulus_ratio, r.modulus, 1e-9);
-  EXPECT_NEAR(rec.shear_ratio, r.shear, 1e-9);
+  EXPECT_EQ(rec.density_ratio, r.density);
+  EXPECT_EQ(rec.modulus_ratio, r.modulus);
+  EXPECT_EQ(rec.shear_ratio, r.shear);
   EXPECT_EQ(l.report.at("membrane_calibration").at("speed").at("fit"), "theil-sen");
   EXPECT_NEAR(l.report.at("membrane").at("E").get<double>() / want.E, 1.0, 1e-12);
 }
