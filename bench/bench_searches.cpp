@@ -48,9 +48,9 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "%d layers: run did not complete: %s\n", layers, r.message.c_str());
           rc = 1;
         }
-        std::printf("%d layers, INCR %s, %d cycles: CPU %.3f s, contact %.1f %% of the loop (wall), t %.6g\n",
+        std::printf("%d layers, INCR %s, %d cycles: CPU %.3f s, contact %.1f %% of the loop (wall), t %.17g, sliding %.17g\n",
                     layers, in < 0 ? "(plugin's)" : (in ? "1" : "0"), cycles, r.timing.cpu,
-                    100.0 * r.timing.contact / r.timing.total, r.time);
+                    100.0 * r.timing.contact / r.timing.total, r.time, r.energies.sliding);
       }
   }
   return rc;

@@ -85,6 +85,7 @@
 
 #include "geometry.h"
 #include "point_grid.h"
+#include "segment_frame.h"
 #include "segment_penalty.h"
 #include "ssthk_limits.h"
 #include "weft/plugin.h"
@@ -961,6 +962,7 @@ class PenaltySurface final : public weft::Contact {
     // The largest displacement of a segment node from its box position (the growth of a solid
     // face's box below); with full searches only, d_max_ bounds it.
     const double d_box = incremental_ ? std::max(d_max_, frame_motion(x).box) : d_max_;
+    make_frames(x, round_off);
     for (size_t pi = 0; pi < passes_.size(); ++pi) {
       const Pass& p = passes_[pi];
       const weft::ContactSurface& ss = surf_[p.slave];
@@ -1016,6 +1018,7 @@ class PenaltySurface final : public weft::Contact {
         bool reachable = false;
         double best_score = -std::numeric_limits<double>::infinity();
         double best_rank = -std::numeric_limits<double>::infinity();
+        SegmentFrame tmp_frame;
         auto choose = [&]() {
         best = -1;
         best_score = -std::numeric_limits<double>::infinity();
@@ -1032,12 +1035,13 @@ class PenaltySurface final : public weft::Contact {
                (t_seg > 0.0 ? step_motion : 0.5 * std::sqrt(diag2))) * (1.0 + 1e-9) +
               1e-12 * length_scale_;
           reachable = d2 < reach * reach;
-          // Within the box's reach: the distance to the segment's plane (slab_distance) is
-          // the second lower bound. 89 % of the nodes the box let through had no contact on
+          // Within the box's reach: the distance to the segment's frame box (segment_frame.h:
+          // its plane's slab and its in-plane extent) is the second lower bound. 89 % of the nodes the box let through had no contact on
           // the 3-layer bench (the layers sag under the slug, a tilted segment's box reaches
           // the layer above and below).
           if (reachable)
-            reachable = slab_distance(xs, x, m.segments + 4 * g) - round_off < reach;
+            reachable =
+                frame_distance(xs, frame(p.master, g, x, round_off, tmp_frame)) - round_off < reach;
         }
         // The segment is the one whose contact envelope the node lies deepest in: the largest
         // t_seg/2 - distance (the node's own t/2 is common to all). The contact surface of
@@ -1085,10 +1089,11 @@ class PenaltySurface final : public weft::Contact {
                 const double r = rank(half_seg - lo, true);
                 return r < best_rank || (r == best_rank && g > best);
               };
-              const double bd = std::sqrt(box_distance2(xs, x, sg));
-              if (outranked(std::max(bd - round_off, 0.0))) continue;
-              const double sd = slab_distance(xs, x, sg);
-              if (outranked(std::max(std::max(bd, sd) - round_off, 0.0))) continue;
+              // The segment's frame box (segment_frame.h, made this cycle) holds its plane's
+              // slab and sees a node's in-plane offset from a tilted segment, which the box of
+              // the nodes misses (bench/README.md, cont23).
+              const SegmentFrame& f = frame(p.master, g, x, round_off, tmp_frame);
+              if (outranked(std::max(frame_distance(xs, f) - round_off, 0.0))) continue;
             }
             project_segment(xs, x, sg, trial);
             ++projected;
@@ -1738,6 +1743,50 @@ class PenaltySurface final : public weft::Contact {
     }
   }
   std::vector<std::vector<NearBox>> near_;  // [threads] scratch of node_candidates
+  // force()'s distance bounds: each master surface's segment frames (segment_frame.h) at this
+  // cycle's positions, made at the start of force() (one writer per segment: the same on any
+  // number of threads).
+  // Only the segments in some candidate list get one (most lists are empty away from the
+  // impact); a list remade in force() makes the frames of its segments that have none on the
+  // fly (frame(): the same function of the same positions, so the same bits).
+  std::vector<SegmentFrame> frames_[2];
+  std::vector<uint8_t> has_frame_[2];
+  std::vector<int32_t> framed_[2];
+  void make_frames(const double* x, double round_off) {
+    for (int side = 0; side < 2; ++side) {
+      has_frame_[side].assign(static_cast<size_t>(std::max(surf_[side].n_segments, 0)), 0);
+      framed_[side].clear();
+    }
+    for (const Pass& p : passes_) {
+      std::vector<uint8_t>& has = has_frame_[p.master];
+      std::vector<int32_t>& list = framed_[p.master];
+      for (int32_t k = p.first; k < p.first + p.count; ++k) {
+        const int32_t* cand = candidates_.data() + static_cast<size_t>(k) * max_candidates_;
+        for (int32_t c = 0; c < candidate_count_[k]; ++c)
+          if (!has[cand[c]]) {
+            has[cand[c]] = 1;
+            list.push_back(cand[c]);
+          }
+      }
+    }
+    for (int side = 0; side < 2; ++side) {
+      const weft::ContactSurface& m = surf_[side];
+      std::vector<SegmentFrame>& fr = frames_[side];
+      fr.resize(static_cast<size_t>(std::max(m.n_segments, 0)));
+      const std::vector<int32_t>& list = framed_[side];
+      const int32_t n = static_cast<int32_t>(list.size());
+#pragma omp parallel for schedule(static) if (n >= kParallelNodes)
+      for (int32_t q = 0; q < n; ++q)
+        make_frame(x, m.segments + 4 * list[q], round_off, fr[list[q]]);
+    }
+  }
+  // Segment g's frame of this cycle (side: its surface), made into tmp where it has none.
+  const SegmentFrame& frame(int side, int32_t g, const double* x, double round_off,
+                            SegmentFrame& tmp) const {
+    if (has_frame_[side][g]) return frames_[side][g];
+    make_frame(x, surf_[side].segments + 4 * g, round_off, tmp);
+    return tmp;
+  }
   // Each slave node's segment of the last cycle (-1: none): force() projects it first. An
   // order only, no result depends on it (not saved with the run state).
   std::vector<int32_t> last_best_;
