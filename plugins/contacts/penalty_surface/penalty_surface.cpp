@@ -1027,21 +1027,30 @@ class PenaltySurface final : public weft::Contact {
         for (int32_t c = 0; c < candidate_count_[k] && !reachable && node_alive; ++c) {
           const int32_t g = cand[c];
           if (m.alive && !m.alive[g]) continue;
-          double diag2;
-          const double d2 = box_distance2(xs, x, m.segments + 4 * g, diag2);
           const double t_seg = m.thickness ? m.thickness[g] : 0.0;
-          const double reach =
-              (0.5 * contact_thickness(p.master, t_seg, seg_cap(p.master, g)) + half_t_node +
-               (t_seg > 0.0 ? step_motion : 0.5 * std::sqrt(diag2))) * (1.0 + 1e-9) +
-              1e-12 * length_scale_;
-          reachable = d2 < reach * reach;
-          // Within the box's reach: the distance to the segment's frame box (segment_frame.h:
-          // its plane's slab and its in-plane extent) is the second lower bound. 89 % of the nodes the box let through had no contact on
-          // the 3-layer bench (the layers sag under the slug, a tilted segment's box reaches
-          // the layer above and below).
-          if (reachable)
-            reachable =
-                frame_distance(xs, frame(p.master, g, x, round_off, tmp_frame)) - round_off < reach;
+          const double half_tc =
+              0.5 * contact_thickness(p.master, t_seg, seg_cap(p.master, g)) + half_t_node;
+          auto reach_of = [&](double motion) {
+            return (half_tc + motion) * (1.0 + 1e-9) + 1e-12 * length_scale_;
+          };
+          // Two lower bounds of the distance, both must be within reach: the box of the
+          // segment's nodes and its frame box (segment_frame.h: its plane's slab and its
+          // in-plane extent). 89 % of the nodes the node box let through had no contact on the
+          // 3-layer bench (the layers sag under the slug, a tilted segment's box reaches the
+          // layer above and below). A shell's reach needs no box diagonal, so its frame box
+          // (one record of this cycle) is tested first and the nodes' box only where it passes;
+          // a solid face's reach takes half the box diagonal.
+          const SegmentFrame& fr = frame(p.master, g, x, round_off, tmp_frame);
+          if (t_seg > 0.0) {
+            const double reach = reach_of(step_motion);
+            reachable = frame_distance(xs, fr) - round_off < reach &&
+                        box_distance2(xs, x, m.segments + 4 * g) < reach * reach;
+          } else {
+            double diag2;
+            const double d2 = box_distance2(xs, x, m.segments + 4 * g, diag2);
+            const double reach = reach_of(0.5 * std::sqrt(diag2));
+            reachable = d2 < reach * reach && frame_distance(xs, fr) - round_off < reach;
+          }
         }
         // The segment is the one whose contact envelope the node lies deepest in: the largest
         // t_seg/2 - distance (the node's own t/2 is common to all). The contact surface of
