@@ -60,9 +60,9 @@ struct ContactConfig {
 };
 
 /// What a penalty contact finds penetrating at the first force evaluation of a fresh run
-/// (t = 0), measured with the gap and contact thickness its force uses. LS-DYNA's penalty
-/// contacts with IGNORE 0 move such nodes onto the surface at t = 0 (with a warning each);
-/// weft's push them out with the penalty force, so the core warns where any exist.
+/// (t = 0), measured with the gap and contact thickness its force uses: after the moves of
+/// InitialMoves, the nodes that could not be moved (held) or that a contact does not move.
+/// Those the penalty pushes out, so the core warns where any exist.
 struct InitialPenetration {
   /// Nodes of one side found inside the other side's contact surface: side 0 the nodes of
   /// surface a (all nodes for a single surface), side 1 those of surface b.
@@ -78,6 +78,30 @@ struct InitialPenetration {
   /// are not counted (round-off of touching surfaces).
   double floor_fraction = 0.0;
   Side side[2];
+};
+
+/// LS-DYNA's IGNORE 0 at t = 0: the slave nodes a penalty contact finds inside its partner
+/// surface are moved onto it (at the contact thickness) before the first cycle, so that the
+/// run starts touching, not penetrated. The core asks each contact once, before the first
+/// element pass of a fresh run (never on a restart), applies the moves to the current and the
+/// reference coordinates (no strain, no energy) and rebuilds the surfaces.
+struct InitialMoves {
+  /// in: [n_nodes] non-zero for a node the core will not move (an SPC or *NODE TC, a prescribed
+  /// motion, a tie, a rigid body): such a node is reported (Move::held) and left where it is.
+  const uint8_t* held = nullptr;
+  /// in: rounds of the passes at most (a move may push a node of the other side in; each round
+  /// measures again on the moved geometry).
+  int32_t max_rounds = 4;
+  struct Move {
+    int32_t node = -1;      ///< slave node (core node index)
+    int32_t side = 0;       ///< 0: a node of surface a (all nodes of a single surface), 1: of b
+    int32_t segment = -1;   ///< the master segment it penetrates (index into the other surface)
+    int32_t round = 0;      ///< the round that found it (0 first)
+    double depth = 0.0;     ///< its penetration, as force() measures it [length]
+    double d[3] = {0, 0, 0};  ///< the move that puts it at the contact thickness [length]
+    bool held = false;      ///< held[node]: not moved
+  };
+  std::vector<Move> moves;  ///< out, in the order found (a held node once per round)
 };
 
 /// Data of one cycle. Forces are ADDED to `force` (global frame); energies and bounds are out.
@@ -126,6 +150,16 @@ class Contact {
   virtual bool restore_state(const std::vector<double>& in, std::string& why) {
     why = "this contact plugin keeps no restorable state";
     return in.empty();
+  }
+  /// The moves of IGNORE 0 (InitialMoves), computed at the positions s.nodes.x with the gap
+  /// and contact thickness of force(); s.force is scratch, s.dt is 0. Called at most once,
+  /// after bind() and before any search() or force(): the contact must be left as bind() left
+  /// it (its next force() the same as without this call). false: it does not move nodes (the
+  /// penalty then pushes what penetrates, as InitialPenetration reports).
+  virtual bool initial_moves(const ContactStep& s, InitialMoves& out) {
+    (void)s;
+    out.moves.clear();
+    return false;
   }
 };
 

@@ -10,7 +10,8 @@
 
 #include "weft/registry.h"
 
-#define WEFT_ABI_VERSION 3u  // 2: Contact::save_state/restore_state (vtable); 3: ContactStep::initial
+#define WEFT_ABI_VERSION 4u  // 2: Contact::save_state/restore_state (vtable); 3: ContactStep::initial;
+                              // 4: Contact::initial_moves (vtable), weft::InitialMoves
 #define WEFT_VERSION_STRING "0.1.0"
 #define WEFT_STR2_(x) #x
 #define WEFT_STR_(x) WEFT_STR2_(x)

@@ -44,7 +44,8 @@ std::string side_text(const InitialPenetration::Side& s, const char* nodes_of, c
 std::string initial_penetration_warning(const ContactDef& def, const InitialPenetration& ip,
                                         const SurfaceData& a, const SurfaceData* b,
                                         const std::vector<int64_t>& node_ids,
-                                        const std::function<int64_t(int32_t, int64_t)>& element_id) {
+                                        const std::function<int64_t(int32_t, int64_t)>& element_id,
+                                        bool moves_nodes) {
   if (!ip.measured || (ip.side[0].count == 0 && ip.side[1].count == 0)) return "";
   std::string w = def.loc.str() + ": contact " + std::to_string(def.id);
   if (!def.title.empty()) w += " '" + def.title + "'";
@@ -56,7 +57,12 @@ std::string initial_penetration_warning(const ContactDef& def, const InitialPene
   if (b && ip.side[1].count > 0)
     sides += (sides.empty() ? "" : "; ") +
              side_text(ip.side[1], "surface B", "surface A", a, node_ids, element_id);
-  w += sides + ". LS-DYNA with IGNORE 0 would move these nodes to the surface at t = 0; weft pushes "
+  w += sides + (moves_nodes
+                    ? ". LS-DYNA with IGNORE 0 would move these nodes to the surface at t = 0, and "
+                      "weft moved the others (see its IGNORE 0 list); these it did not move (held "
+                      "by a constraint, or left by its bounded rounds), so weft pushes "
+                    : ". LS-DYNA with IGNORE 0 would move these nodes to the surface at t = 0; "
+                      "this contact does not move nodes, so weft pushes ") +
        "them out with the penalty force and books that work as negative sliding energy (depths "
        "up to " + g10(ip.floor_fraction) + " x the contact thickness, or x the segment's size for "
        "solid faces, are not counted)";

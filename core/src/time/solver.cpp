@@ -152,6 +152,11 @@ struct Solver::Impl {
     std::vector<std::pair<int64_t, double>> f0;
     SurfaceOrientation orient_a, orient_b;  // oriented types: ORIEN's reorientation of shells
     bool initial_checked = false;  // its penetrations at t = 0 were measured (once per run)
+    // The plugin's factory and settings: after the IGNORE 0 moves the contact is made afresh
+    // (move_initial_penetrations), so that its first bind to the moved surfaces is a first one.
+    const ContactFactory* factory = nullptr;
+    ContactConfig cfg;
+    bool moves_nodes = false;  // its plugin did the IGNORE 0 moves (initial_moves)
   };
   std::vector<ContactRun> contacts;
   std::vector<std::string> run_warnings;  // warnings of the run itself (RunResult::warnings)
@@ -262,6 +267,11 @@ struct Solver::Impl {
   double kinetic_energy() const;
   std::vector<ElementSource> element_sources();
   void rebuild_surfaces();
+  // IGNORE 0 (weft::InitialMoves) before the first cycle of a fresh run: false with `why` where
+  // a move inverted an element.
+  bool initial_moves_done = false;
+  bool move_initial_penetrations(RunResult& res, std::string& why);
+  bool reinit_group_geometry(Group& g, std::string& why);
   Status contact_forces(std::string& why);
   void body_forces();
   void init_elements(Diagnostics& d);
@@ -1501,6 +1511,189 @@ void Solver::Impl::rebuild_surfaces() {
   surfaces_dirty = false;
 }
 
+// The element init again on the reference geometry the IGNORE 0 moves made (element state
+// such as a hexahedron's reference volume, shell frames, the stable steps): the elements start
+// unstrained there. The masses stay those of the deck's geometry: nodal masses exist before the
+// contact initialisation (LS-DYNA's SOFT 1 stiffness and weft's rigid bodies and ties are made
+// from them), so the init's masses go to scratch. The same block as init_elements' (its
+// thickness, beta and initial stress from the model).
+bool Solver::Impl::reinit_group_geometry(Group& g, std::string& why) {
+  const int64_t n = g.n;
+  std::vector<double> thick(n * 4, 0.0), beta(n, 0.0), sig0;
+  bool any_stress = false;
+  if (g.traits.is_shell) {
+    std::unordered_map<int64_t, const ShellElement*> shell_by_id;
+    for (const auto& e : model.shells) shell_by_id[e.id] = &e;
+    std::unordered_map<int64_t, const InitialStressShell*> init_stress;
+    for (const auto& st : model.initial_stress_shell) init_stress[st.eid] = &st;
+    sig0.assign(n * 6, 0.0);
+    for (int64_t e = 0; e < n; ++e) {
+      const ShellElement* se = shell_by_id.at(g.ids[e]);
+      for (int k = 0; k < 4; ++k) thick[4 * e + k] = se->thickness[k];
+      beta[e] = se->beta;
+      auto it = init_stress.find(g.ids[e]);
+      if (it != init_stress.end()) {
+        any_stress = true;
+        for (int k = 0; k < 6; ++k) sig0[6 * e + k] = it->second->sigma[k];
+      }
+    }
+  }
+  std::vector<double> mass_scratch(g.nodal_mass.size(), 0.0), inertia_scratch(g.nodal_inertia.size(), 0.0);
+  ElementInitBlock b;
+  b.n = static_cast<int32_t>(n);
+  b.conn = g.conn.data();
+  b.x0 = x0.data();
+  b.thickness = thick.data();
+  b.beta = beta.data();
+  b.initial_stress = any_stress ? sig0.data() : nullptr;
+  b.stress = g.stress.data();
+  b.elem_state = g.elem_state.data();
+  b.nodal_mass = mass_scratch.data();
+  b.nodal_inertia = g.traits.rotational_dofs ? inertia_scratch.data() : nullptr;
+  b.stable_dt = g.stable_dt.data();
+  b.material = g.material.get();
+  const Status st = g.element->init(b);
+  if (st == Status::ok) return true;
+  const int64_t eid = b.bad_index >= 0 ? g.ids[b.bad_index] : 0;
+  why = "the IGNORE 0 moves of initially penetrating contact nodes left element " +
+        std::to_string(eid) + " (part " + std::to_string(g.part_id) + ") " + to_string(st);
+  return false;
+}
+
+// LS-DYNA's IGNORE 0 (weft::InitialMoves): each penalty contact in force at t = 0 finds the slave
+// nodes inside its partner surface with its own gap and thickness, the core moves them (x and
+// x0: the run starts there, unstrained) unless a constraint holds them, then makes the contacts
+// afresh on the moved surfaces. Up to kRounds rounds over all contacts (one contact's moves
+// change another's surfaces); what is left is measured and warned at the first force
+// (InitialPenetration) and pushed by the penalty, as before.
+bool Solver::Impl::move_initial_penetrations(RunResult& res, std::string& why) {
+  initial_moves_done = true;
+  if (contacts.empty()) return true;
+  // Why a node is held: 1 SPC / *NODE TC, 2 prescribed motion, 3 tie, 4 rigid body.
+  std::vector<uint8_t> held(nn, 0);
+  for (int64_t i = 0; i < nn; ++i)
+    if (inc_ptr[i + 1] > inc_ptr[i] && (fixed[3 * i] || fixed[3 * i + 1] || fixed[3 * i + 2])) held[i] = 1;
+  for (const auto& mo : motions)
+    for (int32_t i : mo.nodes) held[i] = 2;
+  for (const auto& tn : tied) {
+    held[tn.slave] = 3;
+    for (int c = 0; c < tn.n_masters; ++c) held[tn.master[c]] = 3;
+  }
+  for (int64_t i = 0; i < nn; ++i)
+    if (rigid_node(i)) held[i] = 4;
+  static const char* const kHeldWhy[5] = {"", "SPC or *NODE TC", "prescribed motion", "tie", "rigid body"};
+
+  // Per contact: node -> its record (in the order first found).
+  std::vector<std::vector<RunResult::InitialMove>> found(contacts.size());
+  std::vector<std::unordered_map<int32_t, size_t>> where(contacts.size());
+  std::vector<double> scratch(3 * nn, 0.0);
+  constexpr int kRounds = 3;
+  for (int round = 0; round < kRounds; ++round) {
+    std::vector<uint8_t> moved_node(nn, 0);
+    bool moved = false;
+    for (size_t ci = 0; ci < contacts.size(); ++ci) {
+      ContactRun& c = contacts[ci];
+      if (!(0.0 >= c.def->birth && 0.0 <= c.def->death)) continue;  // not in force at t = 0
+      ContactStep st;
+      st.nodes = NodalView{static_cast<int32_t>(nn), x.data(), v.data(), x0.data()};
+      st.mass = m.data();
+      st.dt = 0.0;
+      st.cycle = 0;
+      std::fill(scratch.begin(), scratch.end(), 0.0);
+      st.force = scratch.data();
+      InitialMoves im;
+      im.held = held.data();
+      if (!c.contact->initial_moves(st, im)) continue;
+      c.moves_nodes = true;
+      for (const auto& mv : im.moves) {
+        auto [it, fresh] = where[ci].emplace(mv.node, found[ci].size());
+        if (fresh) {
+          RunResult::InitialMove r;
+          r.contact = c.def->id;
+          r.node = node_ids[mv.node];
+          r.held = mv.held;
+          r.depth = mv.depth;
+          if (mv.held) r.why = kHeldWhy[held[mv.node]];
+          found[ci].push_back(r);
+        }
+        RunResult::InitialMove& r = found[ci][it->second];
+        if (mv.held) {
+          r.depth = std::max(r.depth, mv.depth);
+          continue;
+        }
+        for (int k = 0; k < 3; ++k) {
+          r.d[k] += mv.d[k];
+          x[3 * mv.node + k] += mv.d[k];
+          x0[3 * mv.node + k] += mv.d[k];
+        }
+        moved_node[mv.node] = 1;
+        moved = true;
+      }
+    }
+    if (!moved) break;
+    // The elements at the moved nodes start from the moved geometry.
+    for (auto& g : groups) {
+      if (g.minfo.rigid) continue;
+      bool touched = false;
+      for (size_t q = 0; q < g.conn.size() && !touched; ++q) touched = moved_node[g.conn[q]] != 0;
+      if (touched && !reinit_group_geometry(g, why)) return false;
+    }
+    // Every contact afresh (its first bind on the moved surfaces: no records carried over).
+    for (auto& c : contacts) c.contact = c.factory->create(c.cfg);
+    rebuild_surfaces();
+  }
+
+  // The list, as LS-DYNA's messag file gives it: node, distance, contact.
+  constexpr size_t kListed = 50;  // per contact on stderr; RunResult::initial_moves has all
+  for (size_t ci = 0; ci < contacts.size(); ++ci) {
+    if (found[ci].empty()) continue;
+    const ContactDef& def = *contacts[ci].def;
+    size_t n_moved = 0, n_held = 0;
+    double largest = 0.0;
+    int64_t largest_node = 0;
+    for (auto& r : found[ci]) {
+      r.distance = std::sqrt(r.d[0] * r.d[0] + r.d[1] * r.d[1] + r.d[2] * r.d[2]);
+      if (r.held) {
+        ++n_held;
+      } else {
+        ++n_moved;
+        if (r.distance > largest) {
+          largest = r.distance;
+          largest_node = r.node;
+        }
+      }
+    }
+    std::string w = def.loc.str() + ": contact " + std::to_string(def.id);
+    if (!def.title.empty()) w += " '" + def.title + "'";
+    w += " (" + def.keyword + "), IGNORE 0: " + std::to_string(n_moved) + " initially penetrating slave node" +
+         (n_moved == 1 ? "" : "s") + " moved onto the contact surface at t = 0 (with the reference geometry: "
+         "no strain, no energy)";
+    if (n_moved > 0) w += ", the largest move " + fmt_g(largest) + " (node " + std::to_string(largest_node) + ")";
+    if (n_held > 0)
+      w += "; " + std::to_string(n_held) + " held by a constraint and not moved (the penalty pushes them)";
+    w += ":";
+    size_t listed = 0;
+    for (const auto& r : found[ci]) {
+      if (listed++ == kListed) {
+        w += "\n  ... " + std::to_string(found[ci].size() - kListed) + " more";
+        break;
+      }
+      char line[200];
+      if (r.held)
+        std::snprintf(line, sizeof line, "\n  node %lld penetrating %.6g not moved: held (%s)",
+                      static_cast<long long>(r.node), r.depth, r.why.c_str());
+      else
+        std::snprintf(line, sizeof line, "\n  node %lld moved %.6g (%.6g, %.6g, %.6g)",
+                      static_cast<long long>(r.node), r.distance, r.d[0], r.d[1], r.d[2]);
+      w += line;
+    }
+    std::fprintf(stderr, "weft: warning: %s\n", w.c_str());
+    run_warnings.push_back(w);
+    for (auto& r : found[ci]) res.initial_moves.push_back(std::move(r));
+  }
+  return true;
+}
+
 // The elements a contact or tie surface is made of, from the deck's SURFA/SURFATYP pair:
 // 0 segment set, 2 part set, 3 part, 5 all parts. Missing sets were reported by validate_model
 // (they give an empty surface here); other types return false.
@@ -1565,6 +1758,8 @@ void Solver::Impl::setup_contacts(Diagnostics& d) {
     ContactRun run;
     run.def = &cd;
     run.contact = cf->create(cfg);
+    run.factory = cf;
+    run.cfg = cfg;
     bool ok = surface_request(cd.surfa, cd.surfatyp, run.req_a);
     run.has_b = !cd.single_surface;
     if (run.has_b) ok = surface_request(cd.surfb, cd.surfbtyp, run.req_b) && ok;
@@ -1835,7 +2030,7 @@ Status Solver::Impl::contact_forces(std::string& why) {
       c.initial_checked = true;
       const std::string w = initial_penetration_warning(
           *c.def, initial, c.surf_a, c.has_b ? &c.surf_b : nullptr, node_ids,
-          [this](int32_t gi, int64_t e) { return groups[gi].ids[e]; });
+          [this](int32_t gi, int64_t e) { return groups[gi].ids[e]; }, c.moves_nodes);
       if (!w.empty()) {
         std::fprintf(stderr, "weft: warning: %s\n", w.c_str());
         run_warnings.push_back(w);
@@ -2087,6 +2282,20 @@ RunResult Solver::run() {
   const std::vector<int64_t> wall_ids = rigid_wall_ids(I.model);  // rwforc.csv's wall column
   std::unique_ptr<EloutWriter> elout;
   std::unique_ptr<SleoutWriter> sleout;
+
+  // IGNORE 0: nodes that start inside a penalty contact's partner surface are moved onto it
+  // before anything reads the geometry (the output mesh's reference coordinates included).
+  if (I.cycle == 0 && I.dt_prev == 0.0 && !I.initial_moves_done) {
+    std::string why;
+    if (!I.move_initial_penetrations(res, why)) {
+      res.status = RunResult::Status::failed;
+      res.message = "t = 0: " + why;
+      res.warnings = I.run_warnings;
+      I.not_resumable = "the run failed before its first cycle (" + res.message + ")";
+      omp_set_dynamic(dynamic_before);
+      return res;
+    }
+  }
 
   // Output mesh views (static).
   std::vector<std::vector<int64_t>> fam_ids(2), fam_parts(2);

@@ -65,6 +65,18 @@ struct RunResult {
   // Warnings of the run (also printed to stderr as "weft: warning: ..."): a contact that
   // starts penetrated (contact/initial_penetration.h).
   std::vector<std::string> warnings;
+  // IGNORE 0 at t = 0 (weft::InitialMoves): per contact, every slave node it found inside its
+  // partner surface before the first cycle, moved onto the surface (distance, the move), or
+  // held by a constraint and left to the penalty (held, why). Empty for a restart.
+  struct InitialMove {
+    int64_t contact = 0;  // contact id
+    int64_t node = 0;     // node id
+    double depth = 0.0;   // the deepest penetration found (held nodes), the first (moved ones)
+    double distance = 0.0, d[3] = {0.0, 0.0, 0.0};  // the move (sum over the rounds); 0: held
+    bool held = false;
+    std::string why;      // held: "SPC or *NODE TC", "prescribed motion", "tie", "rigid body"
+  };
+  std::vector<InitialMove> initial_moves;
   int64_t cycles = 0;
   double time = 0.0;
   Energies energies;

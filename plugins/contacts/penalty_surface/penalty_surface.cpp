@@ -936,6 +936,90 @@ class PenaltySurface final : public weft::Contact {
     return true;
   }
 
+  // IGNORE 0 (weft::InitialMoves): force() itself finds what it would push, pass by pass on a
+  // copy of the positions, each pass from fresh records (as at t = 0) and on the geometry the
+  // passes before it moved: a node found at depth g > the floor (measure_initial's) moves by
+  // g n, n the direction force() pushes it in (the stored contact normal: the segment's normal
+  // on the node's side, or from the nearest edge point), which puts it at the contact
+  // thickness. Rounds repeat while a round moved a node (a move of surface a's nodes changes
+  // the segments surface b's nodes see). Then the contact is put back as bind() left it, with
+  // its counters: nothing of this call reaches the run.
+  bool initial_moves(const weft::ContactStep& s0, weft::InitialMoves& im) override {
+    im.moves.clear();
+    // SOFT = 2 (segment to segment) neither measures nor moves: its pressure pushes.
+    if (seg_) return false;
+    const int64_t full = stats_.full, incremental = stats_.incremental, reboxed = stats_.reboxed,
+                  relisted = stats_.relisted, patched = stats_.patched, projected = stats_.projected;
+    const int64_t force_relisted = stats_.force_relisted.load();
+    const size_t n = static_cast<size_t>(s0.nodes.n_nodes);
+    std::vector<double> xw(s0.nodes.x, s0.nodes.x + 3 * n), scratch(3 * n, 0.0);
+    weft::ContactStep s = s0;
+    s.nodes.x = xw.data();
+    s.force = scratch.data();
+    s.dt = 0.0;
+    s.initial = nullptr;
+    for (int32_t round = 0; round < std::max(im.max_rounds, 1); ++round) {
+      bool moved = false;
+      for (size_t pi = 0; pi < passes_.size(); ++pi) {
+        const Pass& p = passes_[pi];
+        const weft::ContactSurface& ss = surf_[p.slave];
+        const weft::ContactSurface& m = surf_[p.master];
+        for (int32_t k = p.first; k < p.first + p.count; ++k) {
+          Slave fresh;
+          fresh.node = slaves_[k].node;
+          fresh.local = slaves_[k].local;
+          slaves_[k] = fresh;
+        }
+        if (needs_search(s)) search(s);
+        only_pass_ = static_cast<int>(pi);
+        const weft::Status st = force(s);
+        only_pass_ = -1;
+        if (st != weft::Status::ok) break;
+        for (int32_t k = p.first; k < p.first + p.count; ++k) {
+          if (!out_[k].contact) continue;
+          const Slave& sl = slaves_[k];
+          const double depth = sl.gap - sl.g_offset;
+          const double t_seg = m.thickness ? m.thickness[sl.segment] : 0.0;
+          const double tc =
+              0.5 * contact_thickness(p.master, t_seg, seg_cap(p.master, sl.segment)) +
+              0.5 * contact_thickness(p.slave, ss.node_thickness ? ss.node_thickness[sl.local] : 0.0,
+                                      node_cap(p.slave, sl.local));
+          const double scale =
+              tc > 0.0 ? tc : std::sqrt(segment_area(xw.data(), m.segments + 4 * sl.segment));
+          if (!(depth > kInitialFloor * scale)) continue;
+          weft::InitialMoves::Move mv;
+          mv.node = sl.node;
+          mv.side = p.slave;
+          mv.segment = sl.segment;
+          mv.round = round;
+          mv.depth = depth;
+          mv.d[0] = depth * sl.contact_normal.x;
+          mv.d[1] = depth * sl.contact_normal.y;
+          mv.d[2] = depth * sl.contact_normal.z;
+          mv.held = im.held && im.held[sl.node];
+          if (!mv.held) {
+            for (int c = 0; c < 3; ++c) xw[3 * static_cast<size_t>(sl.node) + c] += mv.d[c];
+            moved = true;
+          }
+          im.moves.push_back(mv);
+        }
+      }
+      if (!moved) break;
+    }
+    // As bind() left it: no records, no lists, no search made.
+    slaves_.clear();
+    passes_.clear();
+    bind(surf_[0], surf_[1]);
+    stats_.full = full;
+    stats_.incremental = incremental;
+    stats_.reboxed = reboxed;
+    stats_.relisted = relisted;
+    stats_.patched = patched;
+    stats_.projected = projected;
+    stats_.force_relisted.store(force_relisted);
+    return true;
+  }
+
   weft::Status force(weft::ContactStep& s) override {
     if (seg_) return seg_->force(s);
     reserve_scratch();
@@ -962,6 +1046,7 @@ class PenaltySurface final : public weft::Contact {
     // face's box below); with full searches only, d_max_ bounds it.
     const double d_box = incremental_ ? std::max(d_max_, frame_motion(x).box) : d_max_;
     for (size_t pi = 0; pi < passes_.size(); ++pi) {
+      if (only_pass_ >= 0 && static_cast<int>(pi) != only_pass_) continue;  // initial_moves()
       const Pass& p = passes_[pi];
       const weft::ContactSurface& ss = surf_[p.slave];
       const weft::ContactSurface& m = surf_[p.master];
@@ -1889,6 +1974,7 @@ class PenaltySurface final : public weft::Contact {
     bool contact = false, worked = false;
   };
   std::vector<SlaveOut> out_;  // [slaves]
+  int only_pass_ = -1;  // >= 0: force() runs this pass only (initial_moves)
   std::vector<double> thickness_at_search_[2];       // [segments] contact thickness per side
   std::vector<double> node_thickness_at_search_[2];  // [nodes]
   int64_t last_search_cycle_ = 0;
