@@ -9,6 +9,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "deck_builder.h"
 #include "io/keyword_reader.h"
@@ -45,16 +46,30 @@ std::string stacked_blocks(double overlap, double endtim) {
 // Initially penetrating blocks at rest: the penalty pushes them apart, and the work it does is
 // booked as negative sliding energy, so the total stays 0 and the ratio 1.0. The error is the
 // energy made over the largest energy seen: about 1. The run stops naming the contact.
+// IGNORE 0 would move the penetrating nodes onto the surface at t = 0 (nothing pushes then), so
+// every node is held in x and y: a constrained node is not moved, and the penalty pushes the
+// blocks apart along z as before.
 TEST(EnergyBalance, contact_that_sets_a_body_at_rest_in_motion_stops_the_run) {
   const auto dir = std::filesystem::temp_directory_path() / "weft_test_energy_made";
   std::filesystem::remove_all(dir);
-  weft::Model model = weft::read_deck_text(stacked_blocks(0.1e-3, 20e-6), "made.k", *plugins());
+  std::string deck = stacked_blocks(0.1e-3, 20e-6);
+  {
+    DeckBuilder d;
+    std::vector<int> all;
+    for (int base : {1, 1001})
+      for (int k = 0; k < 75; ++k) all.push_back(base + k);  // 5 x 5 x 3 nodes a block
+    d.node_set(1, all).line("*BOUNDARY_SPC_SET").line("1,0,1,1,0");
+    deck.replace(deck.find("*END"), 4, d.text() + "*END");
+  }
+  weft::Model model = weft::read_deck_text(deck, "made.k", *plugins());
   weft::RunOptions o;
   o.out_dir = dir.string();
   o.progress = 0;
   weft::Solver solver(model, plugins(), o);
   EXPECT_EQ(solver.energies().total(), 0.0) << "the model starts with no energy at all";
   const auto r = solver.run();
+  EXPECT_FALSE(r.initial_moves.empty()) << "the blocks start penetrated";
+  for (const auto& m : r.initial_moves) EXPECT_TRUE(m.held) << "node " << m.node;
   ASSERT_EQ(r.status, weft::RunResult::Status::failed) << r.message;
   EXPECT_NE(r.message.find("energy error"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("contact 1 (*CONTACT_AUTOMATIC_SURFACE_TO_SURFACE) made energy"),

@@ -139,10 +139,19 @@ TEST(EnergyFirstCycle, plate_impact_deck_with_the_ball_moved_along_x_runs_to_its
 //    +4.4e-5 J (2.2e-3 of 0.020 J) after. Bounds: 1 % of the blocks' energy after cycle 1, 5e-3
 //    of the released energy at the end. The same with the upper block at -5 m/s: -1.86e-3 J
 //    (56 %) after cycle 1 before, +1.8e-5 J after.
+//    IGNORE 0 now moves such nodes onto the surface before the first cycle (no force at t^0:
+//    test_contact_initial_move.cpp), so the 13 penetrating nodes are held in x and y here: a
+//    constraint keeps them where they are and the penalty pushes them along z at t^0, which is
+//    the force whose booking this checks (figures above from before the hold).
 TEST(EnergyFirstCycle, contact_force_of_an_initial_penetration_is_booked_over_the_half_step) {
   for (double vz : {0.0, -5.0}) {
     SCOPED_TRACE("vz " + std::to_string(vz));
-    const auto run = weft::testing::run_deck(weft::testing::two_blocks_deck(1e-5, vz), "energy_first_cycle_contact");
+    const auto run = weft::testing::run_deck(
+        weft::testing::hold_xy(weft::testing::two_blocks_deck(1e-5, vz),
+                               weft::testing::two_blocks_penetrating_nodes()),
+        "energy_first_cycle_contact");
+    EXPECT_EQ(run.result.initial_moves.size(), 13u);
+    for (const auto& m : run.result.initial_moves) EXPECT_TRUE(m.held) << "node " << m.node;
     ASSERT_EQ(run.result.status, weft::RunResult::Status::completed);
     const auto& dir = run.dir;
     std::vector<std::string> cols, scols;

@@ -37,4 +37,22 @@ inline std::string two_blocks_deck(double depth, double vz = 0.0, const char* id
   return d.text();
 }
 
+// `deck` with DOFX and DOFY of `nodes` held (*SET_NODE_LIST `sid` + *BOUNDARY_SPC_SET): a
+// penetrating node held by an SPC is not moved by IGNORE 0 at t = 0 (Solver: the penalty
+// pushes it out, along z where z is free), so a test of that push keeps its penetration.
+inline std::string hold_xy(const std::string& deck, const std::vector<int>& nodes, int sid = 2) {
+  DeckBuilder d;
+  d.node_set(sid, nodes).line("*BOUNDARY_SPC_SET").fmt("%d,0,1,1,0", sid);
+  std::string out = deck;
+  out.replace(out.rfind("*END"), 4, d.text() + "*END");
+  return out;
+}
+
+// The nodes of the two-blocks deck that start inside the other block (depth > 0): the upper
+// block's bottom nodes 1-9 and the lower block's top nodes under it, 122 123 126 127.
+inline const std::vector<int>& two_blocks_penetrating_nodes() {
+  static const std::vector<int> n = {1, 2, 3, 4, 5, 6, 7, 8, 9, 122, 123, 126, 127};
+  return n;
+}
+
 }  // namespace weft::testing

@@ -3,6 +3,8 @@
 // layer they make (patch + tied membrane) must read back through weft's reader and run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -348,7 +350,7 @@ struct Roof {
     }
   }
   // The patch as a deck: both yarns elastic shells under single-surface contact, at rest.
-  std::string deck() const {
+  std::string deck(bool hold = false) const {
     std::string d = "*KEYWORD\n*CONTROL_TERMINATION\n3e-6,0\n";
     d += "*PART\nyarn0\n1,1,1\n*PART\nyarn1\n2,1,1\n*SECTION_SHELL\n1,2,1.0,1\n";
     d += std::to_string(t) + "," + std::to_string(t) + "," + std::to_string(t) + "," + std::to_string(t) + "\n";
@@ -364,12 +366,16 @@ struct Roof {
                     g.quads[4 * q + 1] + 1, g.quads[4 * q + 2] + 1, g.quads[4 * q + 3] + 1);
       d += buf;
     }
-    d += "*SET_PART_LIST\n1\n1,2\n*CONTACT_AUTOMATIC_SINGLE_SURFACE\n1,0,2,0\n0,0,0,0,0,0,0,0\n0.1,0.1\n*END\n";
+    d += "*SET_PART_LIST\n1\n1,2\n*CONTACT_AUTOMATIC_SINGLE_SURFACE\n1,0,2,0\n0,0,0,0,0,0,0,0\n0.1,0.1\n";
+    // hold: yarn 1's middle nodes (over the ridge, ids 8 and 11) held in x and y. IGNORE 0
+    // does not move a held node, so the penalty pushes them (along z: from the crease up).
+    if (hold) d += "*SET_NODE_LIST\n1\n8,11\n*BOUNDARY_SPC_SET\n1,0,1,1,0\n";
+    d += "*END\n";
     return d;
   }
   // The run's result: at rest, without contact forces, kinetic and sliding energy stay 0.
-  weft::RunResult run() const {
-    weft::Model model = weft::read_deck_text(deck(), "roof.k", *plugins());
+  weft::RunResult run(bool hold = false) const {
+    weft::Model model = weft::read_deck_text(deck(hold), "roof.k", *plugins());
     weft::RunOptions o;
     o.write_files = false;
     o.progress = 0;
@@ -385,12 +391,28 @@ struct Roof {
 // of both), so a measure of interior projections found nothing while the contact, whose shell
 // surface is rounded by t/2 around every edge, pushed it with the depth gap - distance to the
 // crease: 0.02 mm here. The written layer kept such pairs at every crossing apex and crease.
+// (A deck run as it is now has such nodes moved onto the surface at t = 0 by IGNORE 0; the
+// weaver's layers are written without them, so their runs move nothing.)
 TEST(Weave, penetration_measure_sees_edge_contacts_the_contact_sees) {
   Roof roof;
   const double gap = roof.t;  // half the node's thickness and half the strip's
-  // The contact sees it: at rest, the roof pushes yarn 1 away with energy from nothing, and
-  // weft's energy check stops the run for it.
-  const weft::RunResult before = roof.run();
+  // The contact sees it. Run as it is, IGNORE 0 moves the two nodes over the ridge onto the
+  // roof's surface before the first cycle, by the depth the contact measures: its contact
+  // thickness is t/2 + the node's t/2 capped by SSTHK 0 (the deck's default) at 0.4 x the
+  // shortest edge of yarn 1's elements (0.2 len): 9e-5 m, not the weaver's t (its patch has no
+  // SSTHK), so 1e-5 m deep where the weaver measures 2e-5 m.
+  const weft::RunResult as_built = roof.run();
+  const double tc = 0.5 * roof.t + 0.5 * std::min(roof.t, 0.4 * 0.2 * roof.len);
+  ASSERT_EQ(as_built.initial_moves.size(), 2u);
+  for (const auto& m : as_built.initial_moves) {
+    EXPECT_TRUE(m.node == 8 || m.node == 11) << m.node;
+    EXPECT_FALSE(m.held);
+    EXPECT_NEAR(m.depth, tc - roof.z0, 1e-9 * gap) << "node " << m.node;
+    EXPECT_NEAR(m.distance, tc - roof.z0, 1e-9 * gap) << "node " << m.node;
+  }
+  // With those two nodes held (in x and y: not moved), at rest, the roof pushes yarn 1 away
+  // with energy from nothing, and weft's energy check stops the run for it.
+  const weft::RunResult before = roof.run(true);
   const double ke_before = before.energies.kinetic;
   std::printf("roof as built: kinetic %.4g J, sliding %.4g J, %s\n", ke_before,
               before.energies.sliding, before.message.c_str());
@@ -408,6 +430,7 @@ TEST(Weave, penetration_measure_sees_edge_contacts_the_contact_sees) {
   std::printf("roof after remove_penetrations: kinetic %.4g J, sliding %.4g J, %lld cycles\n",
               after.energies.kinetic, after.energies.sliding, static_cast<long long>(after.cycles));
   EXPECT_EQ(after.status, weft::RunResult::Status::completed) << after.message;
+  EXPECT_TRUE(after.initial_moves.empty()) << "IGNORE 0 finds nothing left to move";
   EXPECT_GT(after.cycles, 50);
   EXPECT_LT(after.energies.kinetic, 1e-12 * ke_before);
   EXPECT_EQ(after.energies.sliding, 0.0);
