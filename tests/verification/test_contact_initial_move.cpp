@@ -22,7 +22,9 @@
 #include <string>
 #include <vector>
 
+#include "io/keyword_reader.h"
 #include "run_deck.h"
+#include "time/run_state.h"
 #include "two_blocks_deck.h"
 
 namespace {
@@ -146,4 +148,38 @@ TEST(ContactInitialMove, blocks_that_do_not_start_penetrated_move_nothing) {
   std::filesystem::remove_all(run.dir);
   EXPECT_TRUE(run.result.initial_moves.empty());
   EXPECT_TRUE(run.result.warnings.empty()) << run.result.warnings[0];
+}
+
+// A restart does not move again: the state carries the moved geometry (x and x0), and a run
+// restored from a state taken after its first cycle goes on bitwise as the uninterrupted run
+// (restore_state makes the contact surfaces again from the moved reference geometry: with the
+// deck's, their stiffness differed and so did the run, in the last bits).
+// Node 5 held, so the penalty acts on the held node and the restart has something to carry.
+TEST(ContactInitialMove, a_restart_does_not_move_again_and_goes_on_bitwise) {
+  const std::string deck = weft::testing::hold_xy(two_blocks_deck(1e-5, 0.0, "7,two blocks"), {5});
+  weft::Model model = weft::read_deck_text(deck, "initial_move_restart.k", *weft::testing::plugins());
+  weft::Solver whole(model, weft::testing::plugins(), weft::testing::quiet_run());
+  const weft::RunResult rw = whole.run();
+  ASSERT_EQ(rw.status, weft::RunResult::Status::completed) << rw.message;
+  EXPECT_EQ(rw.initial_moves.size(), 13u);
+  weft::RunState mid;
+  {
+    auto o = weft::testing::quiet_run();
+    o.on_cycle = [&](const weft::Solver& s) {
+      if (s.cycle() == 5) mid = s.take_state();
+    };
+    weft::Solver first(model, weft::testing::plugins(), o);
+    ASSERT_EQ(first.run().status, weft::RunResult::Status::completed);
+  }
+  ASSERT_EQ(mid.cycle, 5);
+  weft::Solver second(model, weft::testing::plugins(), weft::testing::quiet_run());
+  second.restore_state(mid);
+  const weft::RunResult r2 = second.run();
+  ASSERT_EQ(r2.status, weft::RunResult::Status::completed) << r2.message;
+  EXPECT_TRUE(r2.initial_moves.empty());
+  for (const auto& w : r2.warnings) EXPECT_EQ(w.find("IGNORE 0"), std::string::npos) << w;
+  ASSERT_EQ(whole.x().size(), second.x().size());
+  for (size_t j = 0; j < whole.x().size(); ++j) ASSERT_EQ(whole.x()[j], second.x()[j]) << j;
+  EXPECT_EQ(whole.energies().sliding, second.energies().sliding);
+  EXPECT_EQ(whole.energies().kinetic, second.energies().kinetic);
 }

@@ -3330,7 +3330,15 @@ std::vector<std::string> Solver::restore_state(const RunState& s) {
   I.step_scale = s.step_scale;
   I.x = s.x;
   I.v = s.v;
+  // A run whose IGNORE 0 moves (move_initial_penetrations) changed the reference geometry: its
+  // contact surfaces (stiffness, SSTHK 0 caps, depths) were made from the moved one, so these are
+  // made again from it, on contacts made afresh, before their history goes back below.
+  const bool reference_moved = I.x0 != s.x0;
   I.x0 = s.x0;
+  if (reference_moved && !I.contacts.empty()) {
+    for (auto& c : I.contacts) c.contact = c.factory->create(c.cfg);
+    I.rebuild_surfaces();
+  }
   I.m = s.mass;
   if (I.has_rot) {  // run_state_mismatch checked the sizes
     I.w = s.w;
