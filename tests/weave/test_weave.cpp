@@ -410,6 +410,11 @@ TEST(Weave, penetration_measure_sees_edge_contacts_the_contact_sees) {
     EXPECT_NEAR(m.depth, tc - roof.z0, 1e-9 * gap) << "node " << m.node;
     EXPECT_NEAR(m.distance, tc - roof.z0, 1e-9 * gap) << "node " << m.node;
   }
+  // Moved to the contact thickness (shells: t_c > 0, SSTHK 0 cap included), they are not
+  // pushed: the patch stays at rest.
+  EXPECT_EQ(as_built.status, weft::RunResult::Status::completed) << as_built.message;
+  EXPECT_LT(as_built.energies.kinetic, 1e-25);
+  EXPECT_LT(std::fabs(as_built.energies.sliding), 1e-25);
   // With those two nodes held (in x and y: not moved), at rest, the roof pushes yarn 1 away
   // with energy from nothing, and weft's energy check stops the run for it.
   const weft::RunResult before = roof.run(true);
