@@ -1085,6 +1085,273 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
   std::sort(good.begin(), good.end(), [](const Attr* a, const Attr* b) {
     return a->f.chi2_cal + a->f.chi2_held < b->f.chi2_cal + b->f.chi2_held;
   });
+  // ---- 5a. forward (stepwise) attribution (issue 12): the screening's top_k cut decides only
+  // which effects are calibrated alone first; after that, the lead (the best single effect that
+  // passed the screening, is away from off and helps the held-out split, and each rival within
+  // the 1-dof threshold of it) is taken into the model, the rest of the catalogue is screened
+  // again against what the lead's fit leaves (its span: the baseline plus the lead's parameter,
+  // re-tuned for real as in step 4), and every effect credited beyond the screening's threshold
+  // there is calibrated together with the lead. The best of them joins when the evidence asks
+  // for each member: the calibration chi^2 falls by more than the 1-dof threshold when it is
+  // added, every member already in is still needed (dropping it costs more than the threshold),
+  // and the held-out split gets no worse. Then the same again from the larger model, until
+  // nothing in the residual is credited beyond the threshold or nothing earns its place. Why:
+  // a fixed top_k cut of the first screening never tried a second true effect that the first
+  // one's signature hid (the 1/10-bar pair control: friction fourth behind rate hardening and two
+  // effects that mimic it); and the gap test alone cannot be the gate, since an omnibus chi^2
+  // over every value is blind to one direction that a named signature resolves. A decoy cannot
+  // get in without passing the rescreen's threshold (Bonferroni over the catalogue) and the
+  // calibration likelihood-ratio test, and a residual whose chi^2 beyond the span is already
+  // below the threshold is not rescreened at all (no credit can exceed it: no runs).
+  struct Combo {
+    std::vector<const Effect*> effects;  // in the order they joined
+    Fit f;
+    double p_all = 0, gain_held = 0;
+    bool explains = false, helps_heldout = false, each_needed = true;
+    std::vector<std::string> rivals;  // effects that earned a step as well as the one taken
+  };
+  std::vector<Combo> combos;
+  std::vector<const Effect*> stepwise_leads;  // tried stepwise: the pair search below skips them
+  const bool has_held_split = std::isfinite(base.chi2_held) && en.residual(base.S, false).size() > 0;
+  const Eigen::Index n_cal_rows = en.residual(base.S, true).size();
+  {
+    auto key_of = [](std::vector<const Effect*> es) {
+      std::vector<std::string> ns;
+      for (const Effect* e : es) ns.push_back(e->name);
+      std::sort(ns.begin(), ns.end());
+      std::string k;
+      for (const auto& s : ns) k += (k.empty() ? "" : "+") + s;
+      return k;
+    };
+    std::map<std::string, Fit> fit_of;  // std::map: references stay valid as it grows
+    for (const auto& a : at)
+      if (!a.partial) fit_of[a.e->name] = a.f;
+    auto fixed_of = [](const std::vector<const Effect*>& es) {
+      Config f;
+      for (const Effect* e : es) f = merge(f, switch_on(*e));
+      return f;
+    };
+    // The baseline with every effect of `es`, started from `from`'s values where it has them.
+    auto fit_set = [&](const std::vector<const Effect*>& es, const Fit* from) -> const Fit& {
+      const std::string key = key_of(es);
+      if (auto it = fit_of.find(key); it != fit_of.end()) return it->second;
+      std::vector<ParamRange> vars = c.baseline;
+      for (auto& q : vars) q.start = base.values.at(q.name);
+      for (const Effect* e : es)
+        for (const auto& q : e->params) vars.push_back(q);
+      if (from && from->error.empty())
+        for (auto& q : vars)
+          if (from->values.count(q.name)) q.start = from->values.at(q.name);
+      en.stage = "stepwise attribution";
+      return fit_of[key] = en.calibrate(vars, fixed_of(es));
+    };
+    auto judge = [&](const Fit& f, double& p_all) {
+      p_all = chi2_sf(f.chi2_cal + f.chi2_held, n - static_cast<double>(f.vars.size()));
+      double zm = 0;
+      for (const auto& r : en.rows) zm = std::max(zm, std::abs((f.S[r.c][r.o] - r.d) / r.uval));
+      return p_all > alpha && zm <= zcrit;
+    };
+    // The rescreen: each effect not in `in`, switched on at its nominal value and both prior ends
+    // on top of fit F, re-tuned by the Gauss-Newton step of F's parameters (baseline and the
+    // effects already in), credited with the chi^2 it explains beyond their span on the best
+    // segment from off to one of its points. Returns the effects above the threshold, best first.
+    auto rescreen = [&](const std::vector<const Effect*>& in, const Fit& F, json& jr) {
+      std::vector<std::pair<const Effect*, double>> out;
+      const VectorXd r = en.residual(F.S, true);
+      MatrixXd Jm = F.J;
+      const VectorXd grad = Jm.transpose() * r;
+      json pinned_m = json::array();
+      for (Eigen::Index j = 0; j < F.x.size(); ++j)
+        if ((F.x[j] >= 1 - 1e-9 && grad[j] < 0) || (F.x[j] <= 1e-9 && grad[j] > 0)) {
+          Jm.col(j).setZero();
+          pinned_m.push_back(F.vars[j].name);
+        }
+      const MatrixXd Jp = (Jm.transpose() * Jm).completeOrthogonalDecomposition().pseudoInverse() * Jm.transpose();
+      const MatrixXd Q = MatrixXd::Identity(r.size(), r.size()) - Jm * Jp;
+      const VectorXd rp = Q * r;
+      const double rr = rp.squaredNorm();
+      jr = {{"residual_chi2_calibration", r.squaredNorm()}, {"beyond_span_chi2", rr},
+            {"credit_threshold", credit_min}, {"pinned_at_bound", pinned_m}};
+      if (!(rr > credit_min)) {
+        jr["skipped"] = "the residual's chi^2 beyond the span is below the credit threshold: no effect can be credited";
+        return out;
+      }
+      const Config fixed = fixed_of(in);
+      Config atm = fixed;
+      for (const auto& [k, v] : F.values) atm.params[k] = v;
+      std::vector<Config> cfgs;
+      std::vector<const Effect*> who;
+      std::vector<int> npts;
+      for (const auto& e : c.effects) {
+        if (!e.available || std::find(in.begin(), in.end(), &e) != in.end()) continue;
+        who.push_back(&e);
+        Config on = merge(atm, switch_on(e));
+        if (e.numerical) {
+          cfgs.push_back(on);
+          npts.push_back(1);
+          continue;
+        }
+        const auto& p = e.params.front();
+        for (double val : {p.start, p.lo, p.hi}) {
+          on.params[p.name] = val;
+          cfgs.push_back(on);
+        }
+        npts.push_back(3);
+      }
+      en.stage = "stepwise screening";
+      const auto sg = en.eval_design(cfgs, F.vars, en.cal_cases());
+      const VectorXd rref = c.settings.design_step > 0
+                                ? VectorXd(en.residual(en.eval_design({atm}, F.vars, en.cal_cases())[0], true))
+                                : r;
+      std::vector<Config> rt = cfgs;
+      for (size_t q = 0; q < cfgs.size(); ++q) {
+        const VectorXd s0 = en.residual(sg[q], true) - rref;
+        if (!s0.allFinite()) continue;
+        const VectorXd dx = -Jp * s0;
+        for (Eigen::Index j = 0; j < F.x.size(); ++j) rt[q].params[F.vars[j].name] = to_phys(F.vars[j], F.x[j] + dx[j]);
+      }
+      const auto rtd = en.eval_design(rt, F.vars, en.cal_cases());
+      json je = json::array();
+      size_t q = 0;
+      for (size_t w = 0; w < who.size(); ++w) {
+        double credit = 0;
+        bool ok = true;
+        for (int k = 0; k < npts[w]; ++k, ++q) {
+          const VectorXd s0 = en.residual(sg[q], true) - rref;
+          const VectorXd sr = en.residual(rtd[q], true) - rref;
+          if (!s0.allFinite()) {
+            ok = false;
+            continue;
+          }
+          const VectorXd d = Q * (sr.allFinite() ? sr : s0);
+          const double dd = d.squaredNorm();
+          if (!(dd > 0)) continue;
+          const double a = who[w]->numerical ? 1.0 : std::clamp(-rp.dot(d) / dd, 0.0, 1.0);
+          credit = std::max(credit, rr - (rp + a * d).squaredNorm());
+        }
+        je.push_back({{"effect", who[w]->name}, {"ok", ok}, {"credit_chi2", credit},
+                      {"significant", ok && credit > credit_min}});
+        if (ok && credit > credit_min) out.push_back({who[w], credit});
+      }
+      std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+      jr["effects"] = je;
+      return out;
+    };
+    std::vector<const Attr*> leads;
+    for (const auto& a : at)
+      if (!a.partial && a.away_from_off && a.helps_heldout && a.f.error.empty()) leads.push_back(&a);
+    std::sort(leads.begin(), leads.end(), [](const Attr* a, const Attr* b) {
+      return a->f.chi2_cal + a->f.chi2_held < b->f.chi2_cal + b->f.chi2_held;
+    });
+    for (size_t i = 1; i < leads.size(); ++i)
+      if (leads[i]->f.chi2_cal + leads[i]->f.chi2_held - (leads[0]->f.chi2_cal + leads[0]->f.chi2_held) >= lr_min) {
+        leads.resize(i);
+        break;
+      }
+    json jsw = json::array();
+    if (opt.pairs)
+      for (const Attr* lead : leads) {
+        stepwise_leads.push_back(lead->e);
+        std::vector<const Effect*> in{lead->e};
+        const Fit* F = &fit_of.at(lead->e->name);
+        json jl = {{"lead", lead->e->name}, {"steps", json::array()}};
+        std::vector<std::string> step_rivals;
+        for (;;) {
+          double p_all = 0;
+          const bool expl = judge(*F, p_all);
+          json st = {{"model", key_of(in)}, {"chi2_calibration", F->chi2_cal}, {"chi2_heldout", F->chi2_held},
+                     {"p_value_all", p_all}, {"explains_gap", expl}};
+          // One more parameter must leave the calibration split some degrees of freedom.
+          if (static_cast<Eigen::Index>(F->vars.size()) + 2 > n_cal_rows) {
+            st["stop"] = "no calibration degrees of freedom left for another effect";
+            jl["steps"].push_back(st);
+            break;
+          }
+          json jr;
+          const auto cand = rescreen(in, *F, jr);
+          st["rescreen"] = jr;
+          const Fit* best = nullptr;
+          const Effect* best_e = nullptr;
+          std::vector<std::pair<const Effect*, double>> earned;  // (effect, chi^2 on both splits)
+          json tried = json::array();
+          for (const auto& [e, credit] : cand) {
+            std::vector<const Effect*> es = in;
+            es.push_back(e);
+            const Fit& fj = fit_set(es, F);
+            json jt = {{"effect", e->name}, {"credit_chi2", credit}};
+            if (!fj.error.empty()) {
+              jt["error"] = fj.error;
+              tried.push_back(jt);
+              continue;
+            }
+            const double lr_step = F->chi2_cal - fj.chi2_cal;
+            const double gain_step = has_held_split ? F->chi2_held - fj.chi2_held : 0.0;
+            // Each member already in must still be needed beside the new one.
+            double lr_drop_min = std::numeric_limits<double>::infinity();
+            std::string weakest;
+            for (const Effect* m : in) {
+              std::vector<const Effect*> rest;
+              for (const Effect* x : es)
+                if (x != m) rest.push_back(x);
+              const Fit& fr = fit_set(rest, &fj);
+              const double d = fr.error.empty() ? fr.chi2_cal - fj.chi2_cal : std::numeric_limits<double>::infinity();
+              if (d < lr_drop_min) lr_drop_min = d, weakest = m->name;
+            }
+            const bool earns = lr_step > lr_min && lr_drop_min > lr_min && gain_step >= 0;
+            jt.update({{"chi2_calibration", fj.chi2_cal}, {"chi2_heldout", fj.chi2_held}, {"lr_step_calibration", lr_step},
+                       {"lr_drop_min_calibration", lr_drop_min}, {"weakest_member", weakest},
+                       {"heldout_gain_chi2", gain_step}, {"earns_place", earns}});
+            tried.push_back(jt);
+            if (!earns) continue;
+            earned.push_back({e, fj.chi2_cal + fj.chi2_held});
+            // The best by its chi^2 on both splits, as the verdict ranks single effects.
+            if (!best || fj.chi2_cal + fj.chi2_held < best->chi2_cal + best->chi2_held) best = &fj, best_e = e;
+          }
+          st["tried"] = tried;
+          if (!best) {
+            st["stop"] = cand.empty() ? (expl ? "the model explains the gap and nothing beyond it passes the threshold"
+                                              : "nothing in the residual passes the threshold")
+                                      : "no effect detectable in the residual earns its place";
+            jl["steps"].push_back(st);
+            break;
+          }
+          st["added"] = best_e->name;
+          // Another candidate that earned its place within the 1-dof threshold of the one taken
+          // is a rival: the verdict becomes a tie (no rival may come close to a named effect).
+          json jriv = json::array();
+          for (const auto& [e, tot] : earned)
+            if (e != best_e && tot - (best->chi2_cal + best->chi2_held) < lr_min) {
+              jriv.push_back(e->name);
+              step_rivals.push_back(e->name);
+            }
+          if (!jriv.empty()) st["rivals"] = jriv;
+          jl["steps"].push_back(st);
+          in.push_back(best_e);
+          F = best;
+        }
+        if (in.size() >= 2) {
+          Combo cb;
+          cb.effects = in;
+          cb.f = *F;
+          cb.explains = judge(cb.f, cb.p_all);
+          cb.gain_held = base.chi2_held - cb.f.chi2_held;
+          cb.helps_heldout = !has_held_split || cb.gain_held > lr_min;
+          cb.rivals = step_rivals;
+          combos.push_back(cb);
+          jl["combination"] = key_of(in);
+          jl["explains_gap"] = cb.explains;
+          jl["helps_heldout"] = cb.helps_heldout;
+        }
+        jsw.push_back(jl);
+      }
+    rep["stepwise"] = jsw;
+  }
+  std::vector<const Combo*> good_combos;
+  for (const auto& cb : combos)
+    if (cb.explains && cb.helps_heldout && cb.each_needed) good_combos.push_back(&cb);
+  std::sort(good_combos.begin(), good_combos.end(), [](const Combo* a, const Combo* b) {
+    return a->f.chi2_cal + a->f.chi2_held < b->f.chi2_cal + b->f.chi2_held;
+  });
   Verdict& v = res.verdict;
   json jv;
   // ---- 5b. two effects: when no single effect explains the gap, the best single one is paired
@@ -1092,7 +1359,8 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
   // pair among those leaders is tried (a strong second effect can push the right first one out
   // of the single ranking). Each pair is calibrated with the baseline and judged like a single
   // effect, and both must earn their place: the pair's calibration chi^2 beats each of its
-  // effects alone by the 1-dof threshold.
+  // effects alone by the 1-dof threshold. Since the stepwise step (5a) this is the fallback for
+  // a wrong lead: pairs that hold a stepwise lead are not tried again here.
   struct PairAttr {
     const Effect* a;
     const Effect* b;
@@ -1105,7 +1373,7 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
   for (const auto& a : at)
     if (!best_single || a.f.chi2_cal + a.f.chi2_held < best_single->f.chi2_cal + best_single->f.chi2_held)
       best_single = &a;
-  if (opt.pairs && any_passed && good.empty() && best_single) {
+  if (opt.pairs && any_passed && good.empty() && good_combos.empty() && best_single) {
     en.stage = "pair attribution";
     std::map<const Effect*, Fit> single;  // std::map: references stay valid as it grows
     for (const auto& a : at) single[a.e] = a.f;
@@ -1129,6 +1397,12 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
     });
     if (static_cast<int>(leaders.size()) > c.settings.top_k + 1) leaders.resize(c.settings.top_k + 1);
     auto try_pair = [&](const Effect* ea, const Effect* eb) {
+      // A stepwise lead has had its partners tried (5a) under the rescreen's threshold: pairing
+      // it again here without that gate would let in what the residual did not credit (on the
+      // stand-in's out-of-catalogue softening step, thermal softening + friction at a friction
+      // credit of 7 against a threshold of 10.6).
+      for (const Effect* l : stepwise_leads)
+        if (l == ea || l == eb) return;
       const Fit& fa = single_fit(ea);
       const Fit& fb = single_fit(eb);
       PairAttr pa{ea, eb, {}, 0, 0, 0, false, false, false};
@@ -1182,14 +1456,66 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
                   {"helps_heldout", pa.helps_heldout}, {"explains_gap", pa.explains},
                   {"predictions", grid_json(c, pa.f.S)}});
   }
-  if (!pairs.empty()) rep["pair_attribution"] = jp;
+  // The stepwise combinations (5a) in the same form, in the order their effects joined.
+  for (const auto& cb : combos) {
+    json pv = json::object();
+    for (Eigen::Index i = 0; i < cb.f.x.size(); ++i) {
+      const auto& p = cb.f.vars[i];
+      const double sd = std::sqrt(std::max(cb.f.cov(i, i), 0.0));
+      pv[p.name] = {{"value", cb.f.values.at(p.name)},
+                    {"interval95", {to_phys(p, cb.f.x[i] - 1.96 * sd), to_phys(p, cb.f.x[i] + 1.96 * sd)}}};
+    }
+    json names = json::array();
+    for (const Effect* e : cb.effects) names.push_back(e->name);
+    jp.push_back({{"effects", names}, {"stepwise", true}, {"parameters", pv},
+                  {"chi2_calibration", cb.f.chi2_cal}, {"chi2_heldout", cb.f.chi2_held},
+                  {"heldout_gain_chi2", cb.gain_held},
+                  {"rms_z_heldout_before", rms(en.residual(base.S, false))},
+                  {"rms_z_heldout_after", rms(en.residual(cb.f.S, false))},
+                  {"p_value_all", cb.p_all}, {"both_needed", cb.each_needed},
+                  {"helps_heldout", cb.helps_heldout}, {"explains_gap", cb.explains},
+                  {"predictions", grid_json(c, cb.f.S)}});
+  }
+  if (!jp.empty()) rep["pair_attribution"] = jp;
   std::vector<const PairAttr*> good_pairs;
   for (const auto& pa : pairs)
     if (pa.explains && pa.both_needed && pa.helps_heldout) good_pairs.push_back(&pa);
   std::sort(good_pairs.begin(), good_pairs.end(), [](const PairAttr* a, const PairAttr* b) {
     return a->f.chi2_cal + a->f.chi2_held < b->f.chi2_cal + b->f.chi2_held;
   });
-  if (good.empty() && !good_pairs.empty()) {
+  if (!good_combos.empty()) {
+    // A stepwise combination (5a) whose every member earned its place and which explains the
+    // gap on both splits: it outranks a single effect that passes the gap test alone (the
+    // members beyond the lead are evidence the omnibus test did not see). Another combination
+    // (from a lead tied with the first) within the 1-dof threshold makes a tie.
+    const Combo* bc = good_combos.front();
+    const double best_tot = bc->f.chi2_cal + bc->f.chi2_held;
+    for (const Effect* e : bc->effects) v.effects.push_back(e->name);
+    json alts = json::array();
+    for (size_t k = 1; k < good_combos.size(); ++k) {
+      if (good_combos[k]->f.chi2_cal + good_combos[k]->f.chi2_held - best_tot >= lr_min) continue;
+      std::string a;
+      for (const Effect* e : good_combos[k]->effects) {
+        a += (a.empty() ? "" : " + ") + e->name;
+        if (std::find(v.effects.begin(), v.effects.end(), e->name) == v.effects.end()) v.effects.push_back(e->name);
+      }
+      alts.push_back(a);
+    }
+    for (const auto& r : bc->rivals) {
+      alts.push_back("rival step: " + r);
+      if (std::find(v.effects.begin(), v.effects.end(), r) == v.effects.end()) v.effects.push_back(r);
+    }
+    v.kind = alts.empty() ? "named" : "tie";
+    std::string what;
+    bool num = false;
+    for (const Effect* e : bc->effects) what += (what.empty() ? "" : " + ") + e->name, num = num || e->numerical;
+    jv["combination"] = true;
+    jv["stepwise"] = true;
+    if (!alts.empty()) jv["tied_combinations"] = alts;
+    jv["why"] = what + " explains the gap on both splits, each member needed on the calibration split beyond the others "
+                       "(stepwise: each joined when the rescreened residual still credited it beyond the threshold)";
+    jv["numerical"] = num;
+  } else if (good.empty() && !good_pairs.empty()) {
     const PairAttr* bp = good_pairs.front();
     std::vector<const PairAttr*> tied{bp};
     for (size_t k = 1; k < good_pairs.size(); ++k)

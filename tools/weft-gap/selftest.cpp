@@ -356,6 +356,30 @@ json selftest(const Campaign& c, GapModel& model, const SelftestOptions& opt) {
                        {"explains", a["explains_gap"]}, {"both_needed", a["both_needed"]},
                        {"helps_heldout", a["helps_heldout"]}, {"p_all", a["p_value_all"]}});
     rec["attributions"] = tried;
+    // The stepwise step (diagnose.cpp 5a), in brief: from each lead, what its residual left,
+    // which effects the rescreen credited beyond the threshold, and why it stopped.
+    json sw = json::array();
+    for (const auto& lead : rep.value("stepwise", json::array())) {
+      json steps = json::array();
+      for (const auto& st : lead["steps"]) {
+        json b = {{"model", st["model"]}, {"chi2_cal", st["chi2_calibration"]}, {"chi2_held", st["chi2_heldout"]},
+                  {"explains", st["explains_gap"]}};
+        if (st.contains("rescreen")) {
+          const auto& rs = st["rescreen"];
+          b["residual_chi2_cal"] = rs.value("residual_chi2_calibration", 0.0);
+          b["credit_threshold"] = rs.value("credit_threshold", 0.0);
+          if (rs.contains("skipped")) b["rescreen_skipped"] = true;
+          json cr = json::object();
+          for (const auto& e : rs.value("effects", json::array())) cr[e["effect"].get<std::string>()] = e["credit_chi2"];
+          if (!cr.empty()) b["credits"] = cr;
+        }
+        for (const char* k : {"added", "rivals", "stop"})
+          if (st.contains(k)) b[k] = st[k];
+        steps.push_back(b);
+      }
+      sw.push_back({{"lead", lead["lead"]}, {"steps", steps}});
+    }
+    if (!sw.empty()) rec["stepwise"] = sw;
     std::vector<std::string> rk = rec["ranking"].get<std::vector<std::string>>();
     const bool claims = r.verdict.kind == "named" || r.verdict.kind == "tie";
     if (t.kind == "effect") {
