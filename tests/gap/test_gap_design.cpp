@@ -77,8 +77,13 @@ TEST(GapDesign, SecondDrawReusesTheLattice) {
   // The stages that run on the lattice (calibration steps, u_num at the calibrated values,
   // screening) ask the second draw for few new nodes: most of its new runs are its own
   // experiments and the real runs at its answers.
-  const long long lattice1 = made1 - stage_runs(t1, "synthetic") - stage_runs(t1, "(fit)");
-  const long long lattice0 = made0 - stage_runs(t0, "synthetic") - stage_runs(t0, "(fit)");
+  // The stepwise rescreen (diagnose.cpp 5a) is left out too: it runs at the lead's fitted values
+  // on the lattice of the baseline plus the lead's parameter, cells that follow each draw's
+  // answer (on the stand-in 580 of draw 1's 813 new runs), so it shares little between draws.
+  const long long lattice1 = made1 - stage_runs(t1, "synthetic") - stage_runs(t1, "(fit)") -
+                             stage_runs(t1, "stepwise screening");
+  const long long lattice0 = made0 - stage_runs(t0, "synthetic") - stage_runs(t0, "(fit)") -
+                             stage_runs(t0, "stepwise screening");
   EXPECT_LT(made1, made0) << "the second draw reuses the first one's lattice runs";
   EXPECT_LT(made1, off1) << "with the lattice the second draw costs fewer runs than without";
   EXPECT_LT(lattice1, lattice0 / 2) << "lattice runs of draw 1 vs draw 0";

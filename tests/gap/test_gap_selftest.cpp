@@ -80,12 +80,17 @@ TEST(GapSelftest, AnalyticScoresAndControls) {
   // hardening is undetectable beyond the friction, sits at the gap test's edge (rate hardening
   // alone: p 0.013 against alpha 0.01 but one |z| above the Bonferroni bound).
   EXPECT_GE(pair["expected_verdicts"], 4) << pair.dump();
+  // A tie that holds both true effects (the stepwise step's rival: plastic anisotropy credited
+  // within the 1-dof threshold of friction) counts as both named, like the control's score.
   int missed = 0;
-  for (const auto& [v, n] : pair["verdicts"].items())
-    if (v.rfind("named", 0) != 0) {
+  for (const auto& [v, n] : pair["verdicts"].items()) {
+    const bool both_in_tie = v.rfind("tie", 0) == 0 && v.find(" rate_hardening") != std::string::npos &&
+                             v.find(" wall_friction") != std::string::npos;
+    if (v.rfind("named", 0) != 0 && !both_in_tie) {
       EXPECT_EQ(v, "unexplained") << pair.dump();
       missed += n.get<int>();
     }
+  }
   EXPECT_EQ(missed, 5 - pair["expected_verdicts"].get<int>()) << pair.dump();
   bool both = false;
   for (const auto& t : r["trials"])

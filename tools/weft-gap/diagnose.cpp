@@ -1231,7 +1231,7 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
         }
         je.push_back({{"effect", who[w]->name}, {"ok", ok}, {"credit_chi2", credit},
                       {"significant", ok && credit > credit_min}});
-        if (ok && credit > credit_min) out.push_back({who[w], credit});
+        if (ok) out.push_back({who[w], credit});
       }
       std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
       jr["effects"] = je;
@@ -1268,7 +1268,10 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
             break;
           }
           json jr;
-          const auto cand = rescreen(in, *F, jr);
+          const auto credited = rescreen(in, *F, jr);  // every effect rescreened, best first
+          std::vector<std::pair<const Effect*, double>> cand;
+          for (const auto& ec : credited)
+            if (ec.second > credit_min) cand.push_back(ec);
           st["rescreen"] = jr;
           const Fit* best = nullptr;
           const Effect* best_e = nullptr;
@@ -1321,6 +1324,18 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
           json jriv = json::array();
           for (const auto& [e, tot] : earned)
             if (e != best_e && tot - (best->chi2_cal + best->chi2_held) < lr_min) {
+              jriv.push_back(e->name);
+              step_rivals.push_back(e->name);
+            }
+          // So is an effect the rescreen credited within the 1-dof threshold of the one taken,
+          // above the threshold or not: the residual cannot tell the two apart (on the stand-in,
+          // friction at credit 9.9 beside plastic anisotropy's 11.4, threshold 10.6).
+          double best_credit = 0;
+          for (const auto& [e, cr] : credited)
+            if (e == best_e) best_credit = cr;
+          for (const auto& [e, cr] : credited)
+            if (e != best_e && cr > best_credit - lr_min &&
+                std::find(step_rivals.begin(), step_rivals.end(), e->name) == step_rivals.end()) {
               jriv.push_back(e->name);
               step_rivals.push_back(e->name);
             }
