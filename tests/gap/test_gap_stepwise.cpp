@@ -54,7 +54,6 @@ TEST(GapStepwise, NamesASecondEffectThatTheFirstScreeningRankedBeyondTopK) {
   // is friction's near-parallel rival on the stand-in at this small FRIC: where the rescreen
   // credits it within the 1-dof threshold of friction (all three seeds), the verdict is a tie,
   // never the decoy alone; with anisotropy out of the catalogue the pair is named.
-  int named_clean = 0;
   for (unsigned seed : {1u, 2u, 3u}) {
     Campaign c = stand_in();
     synthesize(c, {{"SRC", 2e4}, {"SRP", 2}, {"FRIC", 0.1}}, seed);
@@ -70,7 +69,6 @@ TEST(GapStepwise, NamesASecondEffectThatTheFirstScreeningRankedBeyondTopK) {
     EXPECT_NE(std::find(v.begin(), v.end(), "wall_friction"), v.end()) << names(r.verdict) << " seed " << seed;
     if (r.verdict.kind == "named") {
       EXPECT_EQ(v.size(), 2u) << names(r.verdict) << " seed " << seed;
-      ++named_clean;
     } else {
       auto sv = v;
       std::sort(sv.begin(), sv.end());
@@ -102,7 +100,6 @@ TEST(GapStepwise, NamesASecondEffectThatTheFirstScreeningRankedBeyondTopK) {
       }
     EXPECT_TRUE(found) << "seed " << seed;
   }
-  (void)named_clean;
   for (unsigned seed : {1u, 2u, 3u}) {
     Campaign c = stand_in();
     c.effects.erase(std::remove_if(c.effects.begin(), c.effects.end(),
