@@ -63,8 +63,10 @@ std::string summary_text(const Campaign& c, const DiagnosisResult& r) {
     }
   if (j.contains("pair_attribution"))
     for (const auto& a : j["pair_attribution"]) {
-      s << "pair " << a["effects"][0].get<std::string>() << " + " << a["effects"][1].get<std::string>()
-        << ": chi2 cal " << fmt("%.1f", a["chi2_calibration"].get<double>()) << ", held-out rms z "
+      // A stepwise combination (diagnose.cpp 5a) may hold more than two effects.
+      s << (a.value("stepwise", false) ? "stepwise " : "pair ");
+      for (size_t k = 0; k < a["effects"].size(); ++k) s << (k ? " + " : "") << a["effects"][k].get<std::string>();
+      s << ": chi2 cal " << fmt("%.1f", a["chi2_calibration"].get<double>()) << ", held-out rms z "
         << fmt("%.2f", a["rms_z_heldout_before"].get<double>()) << " -> "
         << fmt("%.2f", a["rms_z_heldout_after"].get<double>());
       for (const auto& [k, v] : a["parameters"].items())
