@@ -4,21 +4,24 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "weft/plugin.h"  // WEFT_ABI_VERSION only: the foreign-tag fixture must follow each bump
+
 extern "C" {
-struct weft_plugin_v1 {
+// The entry's layout written out by hand (weft_plugin_v1's), under its own name.
+struct handmade_v1 {
   uint32_t abi_version, struct_size;
   const char *sdk_tag, *name, *version;
   int (*register_all)(void*, char*, size_t);
 };
-static int noop(void*, char*, size_t) { return 0; }
+[[maybe_unused]] static int noop(void*, char*, size_t) { return 0; }
 #if FIXTURE_KIND == 1
-__attribute__((visibility("default"))) const weft_plugin_v1* weft_plugin_entry() {
-  static const weft_plugin_v1 d{99u, sizeof(weft_plugin_v1), "whatever", "abi99", "1", &noop};
+__attribute__((visibility("default"))) const handmade_v1* weft_plugin_entry() {
+  static const handmade_v1 d{99u, sizeof(handmade_v1), "whatever", "abi99", "1", &noop};
   return &d;
 }
 #elif FIXTURE_KIND == 2
-__attribute__((visibility("default"))) const weft_plugin_v1* weft_plugin_entry() {
-  static const weft_plugin_v1 d{3u, sizeof(weft_plugin_v1), "weft-0.0.0/othercc/otherlib/c++17",
+__attribute__((visibility("default"))) const handmade_v1* weft_plugin_entry() {
+  static const handmade_v1 d{WEFT_ABI_VERSION, sizeof(handmade_v1), "weft-0.0.0/othercc/otherlib/c++17",
                                 "badtag", "1", &noop};
   return &d;
 }
