@@ -1162,6 +1162,47 @@ class PenaltySurface final : public weft::Contact {
             choose();
           }
         }
+        // Eroding contact, solid master faces: erosion leaves faces of live elements that meet
+        // only along an edge (a checkerboard of eroded and live elements around it: the corner
+        // of a perforation). A node just behind the face of one live element lies nearer to
+        // that shared edge, seen from outside a face of the other live element, than to the
+        // face it has penetrated, so the nearest-segment choice above takes the edge contact
+        // from outside (no contact) and the node goes on into the live element unresisted
+        // (ContactCases.eroding_plate_perforation_* at TSSFAC 0.8991: the cube's corner nodes
+        // a third of an element deep in the corner element of the hole by cycle 22). Where the
+        // choice gives no penetration, the nearest face the node is behind (projection inside,
+        // within the release depth) holds it instead. Only where the first choice has no
+        // contact, so a node the first choice holds is treated as before.
+        if (eroding_ && node_alive && reachable && best >= 0 &&
+            !(m.thickness && m.thickness[best] > 0.0)) {
+          const double tc0 = 0.5 * contact_thickness(p.master, 0.0, seg_cap(p.master, best)) + half_t_node;
+          const double sd0 = dot(xs - pr.point, pr.normal);
+          const double g0 = pr.inside ? tc0 - sd0 : (sd0 > 0.0 ? tc0 - pr.distance : -1.0);
+          if (!(g0 > 0.0)) {
+            int32_t behind = -1;
+            double behind_g = 0.0;
+            for (int32_t c = 0; c < candidate_count_[k]; ++c) {
+              const int32_t g = cand[c];
+              if (g == best || (m.alive && !m.alive[g])) continue;
+              if (m.thickness && m.thickness[g] > 0.0) continue;
+              project_segment(xs, x, m.segments + 4 * g, trial);
+              ++projected;
+              if (!trial.inside) continue;
+              if (slave_solid && dot(slave_geometry().normal, trial.normal) > 0.0) continue;
+              const double tc = 0.5 * contact_thickness(p.master, 0.0, seg_cap(p.master, g)) + half_t_node;
+              const double gg = tc - dot(xs - trial.point, trial.normal);
+              double release = std::sqrt(segment_area(x, m.segments + 4 * g));
+              if (m.depth && m.depth[g] > 0.0) release = std::min(release, m.depth[g]);
+              if (!(gg > 0.0) || gg > tc + kReleaseFraction * release) continue;
+              if (behind < 0 || gg < behind_g || (gg == behind_g && g < behind)) {
+                behind = g;
+                behind_g = gg;
+                pr = trial;
+              }
+            }
+            if (behind >= 0) best = behind;
+          }
+        }
         last_best_[k] = best;
         V3 f_new{};
         double g_contact = 0.0;  // the penetration, where in contact
