@@ -415,8 +415,10 @@ class PenaltySurface final : public weft::Contact {
     }
     // A re-bind (not the first bind) of an eroding contact: every node's next penetration is
     // checked for a jump made by the newly exposed faces (Slave::g_offset).
-    if (!old_slaves.empty() && eroding_)
+    if (!old_slaves.empty() && eroding_) {
       for (Slave& s : slaves_) s.rebound = true;
+      eroded_ = true;
+    }
     // Carry history over by (pass, node id).
     int32_t max_node = -1;
     for (const Slave& s : old_slaves) max_node = std::max(max_node, s.node);
@@ -865,7 +867,12 @@ class PenaltySurface final : public weft::Contact {
   // surfaces are the ones it was taken on (a restart of a run without erosion); after a re-bind
   // it means nothing and is dropped, as bind() does. SOFT = 2 gives segment_penalty's own
   // (last force per node; it is frictionless, so it has no tangential springs).
-  static constexpr double kStateVersion = 1.0;
+  // Version 2 (ero23) adds eroded_ after the segment count: the fallback of force() acts only
+  // once an erosion has re-bound the surface, and a restart binds afresh, so a continued run
+  // needs the flag to go on as the uninterrupted one. Version 1 states (no flag) are read with
+  // eroded_ = false, the behaviour they were written under.
+  static constexpr double kStateVersion = 2.0;
+  static constexpr size_t kHeader = 4;
   static constexpr size_t kRecord = 22;
   bool save_state(std::vector<double>& out) const override {
     out.clear();
@@ -873,10 +880,11 @@ class PenaltySurface final : public weft::Contact {
       seg_->save_state(out);
       return true;
     }
-    out.reserve(3 + kRecord * slaves_.size());
+    out.reserve(kHeader + kRecord * slaves_.size());
     out.push_back(kStateVersion);
     out.push_back(static_cast<double>(slaves_.size()));
     out.push_back(static_cast<double>(surf_[0].n_segments + surf_[1].n_segments));
+    out.push_back(eroded_ ? 1.0 : 0.0);
     for (size_t pi = 0; pi < passes_.size(); ++pi)
       for (int32_t k = passes_[pi].first; k < passes_[pi].first + passes_[pi].count; ++k) {
         const Slave& sl = slaves_[k];
@@ -895,12 +903,13 @@ class PenaltySurface final : public weft::Contact {
   }
   bool restore_state(const std::vector<double>& in, std::string& why) override {
     if (seg_) return seg_->restore_state(in, why);
-    if (in.size() < 3 || in[0] != kStateVersion) {
-      why = "not a penalty_surface state of version 1";
+    if (in.size() < 3 || (in[0] != 1.0 && in[0] != kStateVersion)) {
+      why = "not a penalty_surface state of version 1 or 2";
       return false;
     }
+    const size_t header = in[0] == 1.0 ? 3 : kHeader;
     const size_t n = static_cast<size_t>(in[1]);
-    if (in.size() != 3 + kRecord * n) {
+    if (in.size() < header || in.size() != header + kRecord * n) {
       why = "penalty_surface state of the wrong size";
       return false;
     }
@@ -913,8 +922,9 @@ class PenaltySurface final : public weft::Contact {
     for (size_t pi = 0; pi < passes_.size(); ++pi)
       for (int32_t k = passes_[pi].first; k < passes_[pi].first + passes_[pi].count; ++k)
         where[pi * (max_node + 1) + slaves_[k].node] = k;
+    eroded_ = header > 3 && in[3] != 0.0;
     for (size_t r = 0; r < n; ++r) {
-      const double* q = in.data() + 3 + kRecord * r;
+      const double* q = in.data() + header + kRecord * r;
       const size_t pi = static_cast<size_t>(q[0]);
       const int32_t node = static_cast<int32_t>(q[1]);
       if (pi >= passes_.size() || node < 0 || node > max_node || where[pi * (max_node + 1) + node] < 0) {
@@ -1172,8 +1182,11 @@ class PenaltySurface final : public weft::Contact {
         // a third of an element deep in the corner element of the hole by cycle 22). Where the
         // choice gives no penetration, the nearest face the node is behind (projection inside,
         // within the release depth) holds it instead. Only where the first choice has no
-        // contact, so a node the first choice holds is treated as before.
-        if (eroding_ && node_alive && reachable && best >= 0 &&
+        // contact, so a node the first choice holds is treated as before; and only once an
+        // erosion has re-bound the surface (eroded_), so that until then an ERODING contact is
+        // bitwise the AUTOMATIC one (tests/data/decks/fragment_plate_eroding.k, which erodes
+        // nothing, differed from cycle 2 on without this gate).
+        if (eroded_ && node_alive && reachable && best >= 0 &&
             !(m.thickness && m.thickness[best] > 0.0)) {
           const double tc0 = 0.5 * contact_thickness(p.master, 0.0, seg_cap(p.master, best)) + half_t_node;
           const double sd0 = dot(xs - pr.point, pr.normal);
@@ -1851,6 +1864,7 @@ class PenaltySurface final : public weft::Contact {
   bool own_ready_ = false;
 
   bool single_, eroding_, one_way_;
+  bool eroded_ = false;  // an eroding contact re-bound after an erosion (the fallback in force())
   bool one_sided_;  // non-automatic type: oriented segments; no thickness offset unless single (see the top)
   double fs_ = 0, fd_ = 0, dc_ = 0, vc_ = 0, vdc_ = 0, fsf_ = 1;
   double sfs_[2] = {1, 1}, sst_[2] = {0, 0}, sfst_[2] = {1, 1};
