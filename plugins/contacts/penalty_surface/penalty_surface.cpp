@@ -415,10 +415,8 @@ class PenaltySurface final : public weft::Contact {
     }
     // A re-bind (not the first bind) of an eroding contact: every node's next penetration is
     // checked for a jump made by the newly exposed faces (Slave::g_offset).
-    if (!old_slaves.empty() && eroding_) {
+    if (!old_slaves.empty() && eroding_)
       for (Slave& s : slaves_) s.rebound = true;
-      eroded_ = true;
-    }
     // Carry history over by (pass, node id).
     int32_t max_node = -1;
     for (const Slave& s : old_slaves) max_node = std::max(max_node, s.node);
@@ -867,12 +865,7 @@ class PenaltySurface final : public weft::Contact {
   // surfaces are the ones it was taken on (a restart of a run without erosion); after a re-bind
   // it means nothing and is dropped, as bind() does. SOFT = 2 gives segment_penalty's own
   // (last force per node; it is frictionless, so it has no tangential springs).
-  // Version 2 (ero23) adds eroded_ after the segment count: the fallback of force() acts only
-  // once an erosion has re-bound the surface, and a restart binds afresh, so a continued run
-  // needs the flag to go on as the uninterrupted one. Version 1 states (no flag) are read with
-  // eroded_ = false, the behaviour they were written under.
-  static constexpr double kStateVersion = 2.0;
-  static constexpr size_t kHeader = 4;
+  static constexpr double kStateVersion = 1.0;
   static constexpr size_t kRecord = 22;
   bool save_state(std::vector<double>& out) const override {
     out.clear();
@@ -880,11 +873,10 @@ class PenaltySurface final : public weft::Contact {
       seg_->save_state(out);
       return true;
     }
-    out.reserve(kHeader + kRecord * slaves_.size());
+    out.reserve(3 + kRecord * slaves_.size());
     out.push_back(kStateVersion);
     out.push_back(static_cast<double>(slaves_.size()));
     out.push_back(static_cast<double>(surf_[0].n_segments + surf_[1].n_segments));
-    out.push_back(eroded_ ? 1.0 : 0.0);
     for (size_t pi = 0; pi < passes_.size(); ++pi)
       for (int32_t k = passes_[pi].first; k < passes_[pi].first + passes_[pi].count; ++k) {
         const Slave& sl = slaves_[k];
@@ -903,13 +895,12 @@ class PenaltySurface final : public weft::Contact {
   }
   bool restore_state(const std::vector<double>& in, std::string& why) override {
     if (seg_) return seg_->restore_state(in, why);
-    if (in.size() < 3 || (in[0] != 1.0 && in[0] != kStateVersion)) {
-      why = "not a penalty_surface state of version 1 or 2";
+    if (in.size() < 3 || in[0] != kStateVersion) {
+      why = "not a penalty_surface state of version 1";
       return false;
     }
-    const size_t header = in[0] == 1.0 ? 3 : kHeader;
     const size_t n = static_cast<size_t>(in[1]);
-    if (in.size() < header || in.size() != header + kRecord * n) {
+    if (in.size() != 3 + kRecord * n) {
       why = "penalty_surface state of the wrong size";
       return false;
     }
@@ -922,9 +913,8 @@ class PenaltySurface final : public weft::Contact {
     for (size_t pi = 0; pi < passes_.size(); ++pi)
       for (int32_t k = passes_[pi].first; k < passes_[pi].first + passes_[pi].count; ++k)
         where[pi * (max_node + 1) + slaves_[k].node] = k;
-    eroded_ = header > 3 && in[3] != 0.0;
     for (size_t r = 0; r < n; ++r) {
-      const double* q = in.data() + header + kRecord * r;
+      const double* q = in.data() + 3 + kRecord * r;
       const size_t pi = static_cast<size_t>(q[0]);
       const int32_t node = static_cast<int32_t>(q[1]);
       if (pi >= passes_.size() || node < 0 || node > max_node || where[pi * (max_node + 1) + node] < 0) {
@@ -1255,50 +1245,6 @@ class PenaltySurface final : public weft::Contact {
             stats_.force_relisted.fetch_add(1, std::memory_order_relaxed);
             d_ref_[k] = drift;
             choose();
-          }
-        }
-        // Eroding contact, solid master faces: erosion leaves faces of live elements that meet
-        // only along an edge (a checkerboard of eroded and live elements around it: the corner
-        // of a perforation). A node just behind the face of one live element lies nearer to
-        // that shared edge, seen from outside a face of the other live element, than to the
-        // face it has penetrated, so the nearest-segment choice above takes the edge contact
-        // from outside (no contact) and the node goes on into the live element unresisted
-        // (ContactCases.eroding_plate_perforation_* at TSSFAC 0.8991: the cube's corner nodes
-        // a third of an element deep in the corner element of the hole by cycle 22). Where the
-        // choice gives no penetration, the nearest face the node is behind (projection inside,
-        // within the release depth) holds it instead. Only where the first choice has no
-        // contact, so a node the first choice holds is treated as before; and only once an
-        // erosion has re-bound the surface (eroded_), so that until then an ERODING contact is
-        // bitwise the AUTOMATIC one (tests/data/decks/fragment_plate_eroding.k, which erodes
-        // nothing, differed from cycle 2 on without this gate).
-        if (eroded_ && node_alive && reachable && best >= 0 &&
-            !(m.thickness && m.thickness[best] > 0.0)) {
-          const double tc0 = 0.5 * contact_thickness(p.master, 0.0, seg_cap(p.master, best)) + half_t_node;
-          const double sd0 = dot(xs - pr.point, pr.normal);
-          const double g0 = pr.inside ? tc0 - sd0 : (sd0 > 0.0 ? tc0 - pr.distance : -1.0);
-          if (!(g0 > 0.0)) {
-            int32_t behind = -1;
-            double behind_g = 0.0;
-            for (int32_t c = 0; c < candidate_count_[k]; ++c) {
-              const int32_t g = cand[c];
-              if (g == best || (m.alive && !m.alive[g])) continue;
-              if (m.thickness && m.thickness[g] > 0.0) continue;
-              project_segment(xs, x, m.segments + 4 * g, trial);
-              ++projected;
-              if (!trial.inside) continue;
-              if (slave_solid && dot(slave_geometry().normal, trial.normal) > 0.0) continue;
-              const double tc = 0.5 * contact_thickness(p.master, 0.0, seg_cap(p.master, g)) + half_t_node;
-              const double gg = tc - dot(xs - trial.point, trial.normal);
-              double release = std::sqrt(segment_area(x, m.segments + 4 * g));
-              if (m.depth && m.depth[g] > 0.0) release = std::min(release, m.depth[g]);
-              if (!(gg > 0.0) || gg > tc + kReleaseFraction * release) continue;
-              if (behind < 0 || gg < behind_g || (gg == behind_g && g < behind)) {
-                behind = g;
-                behind_g = gg;
-                pr = trial;
-              }
-            }
-            if (behind >= 0) best = behind;
           }
         }
         last_best_[k] = best;
@@ -1949,7 +1895,6 @@ class PenaltySurface final : public weft::Contact {
   bool own_ready_ = false;
 
   bool single_, eroding_, one_way_;
-  bool eroded_ = false;  // an eroding contact re-bound after an erosion (the fallback in force())
   bool one_sided_;  // non-automatic type: oriented segments; no thickness offset unless single (see the top)
   double fs_ = 0, fd_ = 0, dc_ = 0, vc_ = 0, vdc_ = 0, fsf_ = 1;
   double sfs_[2] = {1, 1}, sst_[2] = {0, 0}, sfst_[2] = {1, 1};
