@@ -353,6 +353,16 @@ Intrusion intrusion(const weft::Solver& s) {
 // non-eroding impact: each erosion removes an element's energy at once and the contact is
 // re-bound on the new surface, so the penalty energy stored in springs on faces that vanish is
 // booked with a one-cycle lag; a few % is what LS-DYNA users accept for eroding runs.
+// Known weakness, traced in stop 23 (ero23) and NOT mended: sampled every cycle instead of every
+// 2, 2 cube corner nodes sit inside live plate elements on odd cycles at this TSSFAC (0.9), and at
+// 13 of 14 TSSFAC values from 0.95 to 0.7 on some sampled cycle. At the hole's corner two live
+// elements meet along a vertical edge only; a corner node 0.06 mm behind one's top face (its
+// projection inside it) is 0.02 mm from the shared edge seen from outside the other's side face,
+// the face choice ranks by distance, takes that edge with g < 0, and the node sinks unresisted
+// to 0.19 mm. A fallback that let the face the node is behind hold it kept this test clean at 16
+// TSSFAC values but made energy on the lead-plate example (sliding -0.17 J, energy error 1.6e-4
+// -> 8.4e-3), since it pushes out nodes found already deep: reverted. A mend must book such a
+// late catch as an offset (as a re-bind's jump in penetration is, Slave::g_offset).
 TEST(ContactCases, eroding_plate_perforation_keeps_contact_with_remaining_elements) {
   const double endtim = 8e-6;
   weft::Model model = weft::read_deck_text(eroding_deck(endtim, 600.0, 5.0), "erode.k", *registry());
