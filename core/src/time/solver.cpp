@@ -272,6 +272,13 @@ struct Solver::Impl {
   bool initial_moves_done = false;
   bool move_initial_penetrations(RunResult& res, std::string& why);
   bool reinit_group_geometry(Group& g, std::string& why);
+  struct ShellInputs {
+    std::vector<double> thick, beta, sig0;
+    bool any_stress = false;
+  };
+  ShellInputs shell_inputs(Group& g, const std::unordered_map<int64_t, const ShellElement*>& shell_by_id,
+                           const std::unordered_map<int64_t, const InitialStressShell*>& init_stress);
+  ElementInitBlock init_block(Group& g, ShellInputs& in, double* nodal_mass, double* nodal_inertia);
   Status contact_forces(std::string& why);
   void body_forces();
   void init_elements(Diagnostics& d);
@@ -577,6 +584,52 @@ void Solver::Impl::setup_groups(Diagnostics& d) {
   }
 }
 
+// A group's shell inputs to its element init: thickness per node and beta from the shell cards,
+// the initial stress of *INITIAL_STRESS_SHELL (its eps_p into the material state). Made for the
+// setup's init and again for the IGNORE 0 re-init on moved geometry, where writing eps_p again
+// changes nothing: no cycle has run between the two.
+Solver::Impl::ShellInputs Solver::Impl::shell_inputs(
+    Group& g, const std::unordered_map<int64_t, const ShellElement*>& shell_by_id,
+    const std::unordered_map<int64_t, const InitialStressShell*>& init_stress) {
+  const int64_t n = g.n;
+  ShellInputs in;
+  in.thick.assign(n * 4, 0.0);
+  in.beta.assign(n, 0.0);
+  if (!g.traits.is_shell) return in;
+  in.sig0.assign(n * 6, 0.0);
+  for (int64_t e = 0; e < n; ++e) {
+    const ShellElement* se = shell_by_id.at(g.ids[e]);
+    for (int k = 0; k < 4; ++k) in.thick[4 * e + k] = se->thickness[k];
+    in.beta[e] = se->beta;
+    auto it = init_stress.find(g.ids[e]);
+    if (it != init_stress.end()) {
+      in.any_stress = true;
+      for (int k = 0; k < 6; ++k) in.sig0[6 * e + k] = it->second->sigma[k];
+      if (g.minfo.eps_p_index >= 0) g.mat_state[e * g.minfo.state_size + g.minfo.eps_p_index] = it->second->eps_p;
+    }
+  }
+  return in;
+}
+
+// The init block of a group on the reference geometry x0; the nodal masses (and inertias of
+// rotational elements) go where the caller says.
+ElementInitBlock Solver::Impl::init_block(Group& g, ShellInputs& in, double* nodal_mass, double* nodal_inertia) {
+  ElementInitBlock b;
+  b.n = static_cast<int32_t>(g.n);
+  b.conn = g.conn.data();
+  b.x0 = x0.data();
+  b.thickness = in.thick.data();
+  b.beta = in.beta.data();
+  b.initial_stress = in.any_stress ? in.sig0.data() : nullptr;
+  b.stress = g.stress.data();
+  b.elem_state = g.elem_state.data();
+  b.nodal_mass = nodal_mass;
+  b.nodal_inertia = g.traits.rotational_dofs ? nodal_inertia : nullptr;
+  b.stable_dt = g.stable_dt.data();
+  b.material = g.material.get();
+  return b;
+}
+
 void Solver::Impl::init_elements(Diagnostics& d) {
   std::unordered_map<int64_t, const ShellElement*> shell_by_id;
   for (const auto& e : model.shells) shell_by_id[e.id] = &e;
@@ -605,36 +658,8 @@ void Solver::Impl::init_elements(Diagnostics& d) {
     force_size += static_cast<size_t>(n) * g.npe * 3;
     g.material->init_state(static_cast<int32_t>(n), g.mat_state.data());
 
-    std::vector<double> thick(n * 4, 0.0), beta(n, 0.0), sig0;
-    bool any_stress = false;
-    if (g.traits.is_shell) {
-      sig0.assign(n * 6, 0.0);
-      for (int64_t e = 0; e < n; ++e) {
-        const ShellElement* se = shell_by_id.at(g.ids[e]);
-        for (int k = 0; k < 4; ++k) thick[4 * e + k] = se->thickness[k];
-        beta[e] = se->beta;
-        auto it = init_stress.find(g.ids[e]);
-        if (it != init_stress.end()) {
-          any_stress = true;
-          for (int k = 0; k < 6; ++k) sig0[6 * e + k] = it->second->sigma[k];
-          if (g.minfo.eps_p_index >= 0)
-            g.mat_state[e * g.minfo.state_size + g.minfo.eps_p_index] = it->second->eps_p;
-        }
-      }
-    }
-    ElementInitBlock b;
-    b.n = static_cast<int32_t>(n);
-    b.conn = g.conn.data();
-    b.x0 = x0.data();
-    b.thickness = thick.data();
-    b.beta = beta.data();
-    b.initial_stress = any_stress ? sig0.data() : nullptr;
-    b.stress = g.stress.data();
-    b.elem_state = g.elem_state.data();
-    b.nodal_mass = g.nodal_mass.data();
-    b.nodal_inertia = g.traits.rotational_dofs ? g.nodal_inertia.data() : nullptr;
-    b.stable_dt = g.stable_dt.data();
-    b.material = g.material.get();
+    ShellInputs in = shell_inputs(g, shell_by_id, init_stress);
+    ElementInitBlock b = init_block(g, in, g.nodal_mass.data(), g.nodal_inertia.data());
     const Status st = g.element->init(b);
     if (st != Status::ok) {
       const int64_t eid = b.bad_index >= 0 ? g.ids[b.bad_index] : 0;
@@ -1518,40 +1543,15 @@ void Solver::Impl::rebuild_surfaces() {
 // from them), so the init's masses go to scratch. The same block as init_elements' (its
 // thickness, beta and initial stress from the model).
 bool Solver::Impl::reinit_group_geometry(Group& g, std::string& why) {
-  const int64_t n = g.n;
-  std::vector<double> thick(n * 4, 0.0), beta(n, 0.0), sig0;
-  bool any_stress = false;
+  std::unordered_map<int64_t, const ShellElement*> shell_by_id;
+  std::unordered_map<int64_t, const InitialStressShell*> init_stress;
   if (g.traits.is_shell) {
-    std::unordered_map<int64_t, const ShellElement*> shell_by_id;
     for (const auto& e : model.shells) shell_by_id[e.id] = &e;
-    std::unordered_map<int64_t, const InitialStressShell*> init_stress;
     for (const auto& st : model.initial_stress_shell) init_stress[st.eid] = &st;
-    sig0.assign(n * 6, 0.0);
-    for (int64_t e = 0; e < n; ++e) {
-      const ShellElement* se = shell_by_id.at(g.ids[e]);
-      for (int k = 0; k < 4; ++k) thick[4 * e + k] = se->thickness[k];
-      beta[e] = se->beta;
-      auto it = init_stress.find(g.ids[e]);
-      if (it != init_stress.end()) {
-        any_stress = true;
-        for (int k = 0; k < 6; ++k) sig0[6 * e + k] = it->second->sigma[k];
-      }
-    }
   }
+  ShellInputs in = shell_inputs(g, shell_by_id, init_stress);
   std::vector<double> mass_scratch(g.nodal_mass.size(), 0.0), inertia_scratch(g.nodal_inertia.size(), 0.0);
-  ElementInitBlock b;
-  b.n = static_cast<int32_t>(n);
-  b.conn = g.conn.data();
-  b.x0 = x0.data();
-  b.thickness = thick.data();
-  b.beta = beta.data();
-  b.initial_stress = any_stress ? sig0.data() : nullptr;
-  b.stress = g.stress.data();
-  b.elem_state = g.elem_state.data();
-  b.nodal_mass = mass_scratch.data();
-  b.nodal_inertia = g.traits.rotational_dofs ? inertia_scratch.data() : nullptr;
-  b.stable_dt = g.stable_dt.data();
-  b.material = g.material.get();
+  ElementInitBlock b = init_block(g, in, mass_scratch.data(), inertia_scratch.data());
   const Status st = g.element->init(b);
   if (st == Status::ok) return true;
   const int64_t eid = b.bad_index >= 0 ? g.ids[b.bad_index] : 0;

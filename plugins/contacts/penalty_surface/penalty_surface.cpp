@@ -963,8 +963,6 @@ class PenaltySurface final : public weft::Contact {
       bool moved = false;
       for (size_t pi = 0; pi < passes_.size(); ++pi) {
         const Pass& p = passes_[pi];
-        const weft::ContactSurface& ss = surf_[p.slave];
-        const weft::ContactSurface& m = surf_[p.master];
         for (int32_t k = p.first; k < p.first + p.count; ++k) {
           Slave fresh;
           fresh.node = slaves_[k].node;
@@ -979,15 +977,9 @@ class PenaltySurface final : public weft::Contact {
         for (int32_t k = p.first; k < p.first + p.count; ++k) {
           if (!out_[k].contact) continue;
           const Slave& sl = slaves_[k];
-          const double depth = sl.gap - sl.g_offset;
-          const double t_seg = m.thickness ? m.thickness[sl.segment] : 0.0;
-          const double tc =
-              0.5 * contact_thickness(p.master, t_seg, seg_cap(p.master, sl.segment)) +
-              0.5 * contact_thickness(p.slave, ss.node_thickness ? ss.node_thickness[sl.local] : 0.0,
-                                      node_cap(p.slave, sl.local));
-          const double scale =
-              tc > 0.0 ? tc : std::sqrt(segment_area(xw.data(), m.segments + 4 * sl.segment));
-          if (!(depth > kInitialFloor * scale)) continue;
+          const InitialDepth idp = initial_depth(p, sl, xw.data());
+          const double depth = idp.depth;
+          if (!(depth > kInitialFloor * idp.scale)) continue;
           weft::InitialMoves::Move mv;
           mv.node = sl.node;
           mv.side = p.slave;
@@ -1999,30 +1991,40 @@ class PenaltySurface final : public weft::Contact {
     ip.measured = true;
     ip.floor_fraction = kInitialFloor;
     for (const Pass& p : passes_) {
-      const weft::ContactSurface& ss = surf_[p.slave];
-      const weft::ContactSurface& m = surf_[p.master];
       weft::InitialPenetration::Side& side = ip.side[p.slave];
       for (int32_t k = p.first; k < p.first + p.count; ++k) {
         if (!out_[k].contact) continue;
         const Slave& sl = slaves_[k];
-        const double depth = sl.gap - sl.g_offset;
-        const double t_seg = m.thickness ? m.thickness[sl.segment] : 0.0;
-        const double tc =
-            0.5 * contact_thickness(p.master, t_seg, seg_cap(p.master, sl.segment)) +
-            0.5 * contact_thickness(p.slave, ss.node_thickness ? ss.node_thickness[sl.local] : 0.0,
-                                    node_cap(p.slave, sl.local));
-        const double scale =
-            tc > 0.0 ? tc : std::sqrt(segment_area(x, m.segments + 4 * sl.segment));
-        if (!(depth > kInitialFloor * scale)) continue;
+        const InitialDepth idp = initial_depth(p, sl, x);
+        const double depth = idp.depth;
+        if (!(depth > kInitialFloor * idp.scale)) continue;
         ++side.count;
         if (depth > side.depth) {
           side.depth = depth;
-          side.thickness = tc;
+          side.thickness = idp.tc;
           side.node = sl.node;
           side.segment = sl.segment;
         }
       }
     }
+  }
+
+  // A slave's depth at t = 0 as force() measured it (its gap beyond any re-bind offset), the
+  // contact thickness there (SSTHK 0 caps included) and the scale its floor is a fraction of:
+  // that thickness, or the segment's size where it is 0 (solid faces). One measure for the
+  // IGNORE 0 moves and the t = 0 warning, so the two never disagree on what is penetrated.
+  struct InitialDepth {
+    double depth, tc, scale;
+  };
+  InitialDepth initial_depth(const Pass& p, const Slave& sl, const double* x) const {
+    const weft::ContactSurface& ss = surf_[p.slave];
+    const weft::ContactSurface& m = surf_[p.master];
+    const double t_seg = m.thickness ? m.thickness[sl.segment] : 0.0;
+    const double tc = 0.5 * contact_thickness(p.master, t_seg, seg_cap(p.master, sl.segment)) +
+                      0.5 * contact_thickness(p.slave, ss.node_thickness ? ss.node_thickness[sl.local] : 0.0,
+                                              node_cap(p.slave, sl.local));
+    const double scale = tc > 0.0 ? tc : std::sqrt(segment_area(x, m.segments + 4 * sl.segment));
+    return {sl.gap - sl.g_offset, tc, scale};
   }
 
   struct SlaveOut {
