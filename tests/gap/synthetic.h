@@ -51,4 +51,16 @@ inline double stand_in_rel(const std::string& name) {
   return name == "final_length" ? 0.005 : 0.01;
 }
 
+// The analytic stand-in's campaign (examples/gap_analytic), which most gap tests diagnose.
+inline Campaign stand_in() {
+  return load_campaign(std::string(WEFT_SOURCE_DIR) + "/examples/gap_analytic/campaign.toml");
+}
+
+// Its measurements replaced by its own predictions with `truth` set (SIGY 300 MPa unless the
+// truth says otherwise), plus the usual noise (stand_in_rel).
+inline void synthesize(Campaign& c, std::map<std::string, double> truth, unsigned seed) {
+  if (!truth.count("SIGY")) truth["SIGY"] = 3e8;
+  synthesize(c, truth, seed, {.rel = [](const Case&, size_t, const std::string& n) { return stand_in_rel(n); }});
+}
+
 }  // namespace weft::gap::synth

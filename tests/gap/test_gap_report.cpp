@@ -81,16 +81,8 @@ size_t count_class(const std::vector<Tag>& tags, const std::string& name, const 
   return n;
 }
 
-Campaign stand_in() {
-  return load_campaign(std::string(WEFT_SOURCE_DIR) + "/examples/gap_analytic/campaign.toml");
-}
-
-// The stand-in's own predictions with `truth` set, plus noise at 0.5 % (length) / 1 %.
-void synthesize(Campaign& c, std::map<std::string, double> truth, unsigned seed) {
-  if (!truth.count("SIGY")) truth["SIGY"] = 3e8;
-  synth::synthesize(c, truth, seed,
-                      {.rel = [](const Case&, size_t, const std::string& n) { return synth::stand_in_rel(n); }});
-}
+using synth::stand_in;
+using synth::synthesize;
 
 std::vector<Tag> parsed(const std::string& h) {
   std::vector<Tag> tags;

@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "campaign.h"
+#include "synthetic.h"
 #include "model.h"
 #include "selftest.h"
 
@@ -18,10 +19,7 @@ using json = nlohmann::json;
 
 namespace {
 
-Campaign stand_in() {
-  return load_campaign(std::string(WEFT_SOURCE_DIR) + "/examples/gap_analytic/campaign.toml");
-}
-
+using synth::stand_in;
 json run_selftest(const Campaign& c, SelftestOptions o = {}) {
   AnalyticTaylor m(c);
   return selftest(c, m, o);

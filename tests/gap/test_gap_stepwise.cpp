@@ -16,15 +16,8 @@ using namespace weft::gap;
 
 namespace {
 
-Campaign stand_in() {
-  return load_campaign(std::string(WEFT_SOURCE_DIR) + "/examples/gap_analytic/campaign.toml");
-}
-
-void synthesize(Campaign& c, std::map<std::string, double> truth, unsigned seed) {
-  if (!truth.count("SIGY")) truth["SIGY"] = 3e8;
-  synth::synthesize(c, truth, seed,
-                    {.rel = [](const Case&, size_t, const std::string& n) { return synth::stand_in_rel(n); }});
-}
+using synth::stand_in;
+using synth::synthesize;
 
 std::string names(const Verdict& v) {
   std::string s = v.kind + ":";
