@@ -203,10 +203,12 @@ constexpr double kPlateH = 1e-3;
 
 int plate_node(int i, int j, int k) { return kPfirstNode + (k * (kPny + 1) + j) * (kPnx + 1) + i; }
 
-std::string eroding_deck(double endtim, double v0, double sfs) {
+// tssfac > 0: a *CONTROL_TIMESTEP card with that TSSFAC (else none: LS-DYNA's default 0.9).
+std::string eroding_deck(double endtim, double v0, double sfs, double tssfac = 0.0) {
   DeckBuilder d;
   d.line("*KEYWORD");
   d.fmt("*CONTROL_TERMINATION\n%.10g,0", endtim);
+  if (tssfac > 0.0) d.fmt("*CONTROL_TIMESTEP\n0.0,%.10g", tssfac);
   d.line("*PART").line("projectile").line("1,1,1,0,1");
   d.line("*PART").line("plate").line("2,1,2,0,1");
   d.line("*SECTION_SOLID").line("1,1");
@@ -349,30 +351,22 @@ Intrusion intrusion(const weft::Solver& s) {
 
 // The cube perforates the plate: some plate elements erode, the eroding contact keeps holding
 // the cube out of what is left (no projectile node inside an alive plate element, checked every
-// 2 cycles and at the end), and the energy ratio stays within 5 %. Why 5 % and not the 2 % of a
+// cycle and at the end), and the energy ratio stays within 5 %. Why 5 % and not the 2 % of a
 // non-eroding impact: each erosion removes an element's energy at once and the contact is
 // re-bound on the new surface, so the penalty energy stored in springs on faces that vanish is
 // booked with a one-cycle lag; a few % is what LS-DYNA users accept for eroding runs.
-// Known weakness, traced in stop 23 (ero23) and NOT mended: sampled every cycle instead of every
-// 2, 2 cube corner nodes sit inside live plate elements on odd cycles at this TSSFAC (0.9), and at
-// 13 of 14 TSSFAC values from 0.95 to 0.7 on some sampled cycle. At the hole's corner two live
-// elements meet along a vertical edge only; a corner node 0.06 mm behind one's top face (its
-// projection inside it) is 0.02 mm from the shared edge seen from outside the other's side face,
-// the face choice ranks by distance, takes that edge with g < 0, and the node sinks unresisted
-// to 0.19 mm. A fallback that let the face the node is behind hold it kept this test clean at 16
-// TSSFAC values but made energy on the lead-plate example (sliding -0.17 J, energy error 1.6e-4
-// -> 8.4e-3), since it pushes out nodes found already deep: reverted. A mend must book such a
-// late catch as an offset (as a re-bind's jump in penetration is, Slave::g_offset).
-TEST(ContactCases, eroding_plate_perforation_keeps_contact_with_remaining_elements) {
+// Every cycle, not every other one: the corner nodes below (ero23) went into the hole's corner
+// element at cycles 22-24 of the TSSFAC 0.9 run too, on odd cycles, which a check of every
+// second cycle missed.
+void check_eroding_perforation(double tssfac) {
   const double endtim = 8e-6;
-  weft::Model model = weft::read_deck_text(eroding_deck(endtim, 600.0, 5.0), "erode.k", *registry());
+  weft::Model model =
+      weft::read_deck_text(eroding_deck(endtim, 600.0, 5.0, tssfac), "erode.k", *registry());
   auto o = quiet();
   int worst_count = 0, samples = 0, unresolved = 0;
   std::string worst_detail;
   double worst_depth = 0.0, worst_ratio_dev = 0.0;
-  int64_t n_cycle = 0;
   o.on_cycle = [&](const weft::Solver& s) {
-    if (++n_cycle % 2 != 0) return;
     const Intrusion in = intrusion(s);
     ++samples;
     if (in.count > worst_count) worst_detail = "cycle " + std::to_string(s.cycle()) + ":" + in.detail;
@@ -385,7 +379,7 @@ TEST(ContactCases, eroding_plate_perforation_keeps_contact_with_remaining_elemen
   const auto r = solver.run();
   ASSERT_EQ(r.status, weft::RunResult::Status::completed) << r.message;
   const Intrusion end = intrusion(solver);
-  EXPECT_GT(samples, 10);
+  EXPECT_GT(samples, 20);
   EXPECT_GT(end.eroded, 0) << "no plate element eroded";
   EXPECT_EQ(end.count, 0) << "projectile nodes inside alive plate elements at the end";
   EXPECT_EQ(worst_count, 0) << "projectile nodes inside alive plate elements (worst sample), "
@@ -400,10 +394,37 @@ TEST(ContactCases, eroding_plate_perforation_keeps_contact_with_remaining_elemen
     vz += solver.mass()[i] * solver.v()[3 * i + 2];
     m += solver.mass()[i];
   }
-  std::printf("eroding: cycles %lld, eroded %d of %d, intruding worst %d, unresolved %d, "
-              "energy ratio %.4f (worst dev %.4f), cube z_min %.4g mm, v_z %.1f m/s\n",
+  EXPECT_LT(zmin, 0.0) << "not perforated";
+  std::printf("eroding (TSSFAC %s): cycles %lld, eroded %d of %d, intruding worst %d, "
+              "unresolved %d, energy ratio %.4f (worst dev %.4f), cube z_min %.4g mm, "
+              "v_z %.1f m/s\n",
+              tssfac > 0.0 ? std::to_string(tssfac).c_str() : "default",
               static_cast<long long>(r.cycles), end.eroded, end.eroded + end.alive, worst_count,
               unresolved, r.energies.ratio(), worst_ratio_dev, zmin * 1e3, vz / m);
+}
+
+TEST(ContactCases, eroding_plate_perforation_keeps_contact_with_remaining_elements) {
+  check_eroding_perforation(0.0);
+}
+
+// The same perforation at other time steps: which cycles the erosions fall on changes with the
+// step, and with them the pattern of eroded and live elements around the hole's corners. Before
+// ero23 the cube's bottom corner nodes went 0.1-0.25 mm (natural coordinates about +-0.55,
+// +-0.55, 0.05-0.2) into the live corner element of the hole at cycles 22-24 at TSSFAC 0.9,
+// 0.8991, 0.8, ...: the elements beside it (one in x, one in y) had eroded, the diagonal one
+// had not, and the nearest-segment choice took the edge the two live elements share, seen from
+// outside the diagonal one's face (no contact), over the top face the node was 0.06 mm behind.
+// The eroding contact now falls back on the nearest face the node is behind (penalty_surface),
+// holding a node it catches there late from where it is caught (an offset, as for a re-bind):
+// ero23's fallback pushed such nodes out from their whole depth and made energy on
+// examples/lead_plate (sliding energy -0.17 J). Sampled every cycle, main before ero24 had 2
+// intruding nodes at TSSFAC 0.9, 4 at 0.8991 and 4 at 0.8 (cycles 23-26, 0.44-0.49 deep in
+// natural coordinates).
+TEST(ContactCases, eroding_plate_perforation_other_time_steps) {
+  for (const double tssfac : {0.8991, 0.8}) {
+    SCOPED_TRACE("TSSFAC " + std::to_string(tssfac));
+    check_eroding_perforation(tssfac);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
