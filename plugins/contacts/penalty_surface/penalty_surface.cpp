@@ -342,6 +342,13 @@ class PenaltySurface final : public weft::Contact {
     const std::vector<Pass> old_passes = passes_;
     surf_[0] = a;
     surf_[1] = b;
+    // Which surfaces an erosion has changed (surf_eroded_, the fallback in force()): a re-bind
+    // whose segments differ from the last bind's on that side.
+    for (int side = 0; side < 2; ++side) {
+      const uint64_t sig = segment_signature(surf_[side]);
+      if (!old_slaves.empty() && eroding_ && sig != surf_sig_[side]) surf_eroded_[side] = true;
+      surf_sig_[side] = sig;
+    }
     // SSTHK 0: the single surface's shell contact thickness limited by its element's edges
     // (ssthk_limits.h), unless SAST gives it.
     for (int side = 0; side < 2; ++side) {
@@ -865,7 +872,12 @@ class PenaltySurface final : public weft::Contact {
   // surfaces are the ones it was taken on (a restart of a run without erosion); after a re-bind
   // it means nothing and is dropped, as bind() does. SOFT = 2 gives segment_penalty's own
   // (last force per node; it is frictionless, so it has no tangential springs).
-  static constexpr double kStateVersion = 1.0;
+  // Version 2 (ero24) adds surf_eroded_ after the segment count (1: side 0, 2: side 1): the
+  // fallback of force() acts only against a surface an erosion has changed, and a restart binds
+  // afresh, so a continued run needs the flags to go on as the uninterrupted one. Version 1
+  // states (no flags) are read with none set, the behaviour they were written under.
+  static constexpr double kStateVersion = 2.0;
+  static constexpr size_t kHeader = 4;
   static constexpr size_t kRecord = 22;
   bool save_state(std::vector<double>& out) const override {
     out.clear();
@@ -873,10 +885,11 @@ class PenaltySurface final : public weft::Contact {
       seg_->save_state(out);
       return true;
     }
-    out.reserve(3 + kRecord * slaves_.size());
+    out.reserve(kHeader + kRecord * slaves_.size());
     out.push_back(kStateVersion);
     out.push_back(static_cast<double>(slaves_.size()));
     out.push_back(static_cast<double>(surf_[0].n_segments + surf_[1].n_segments));
+    out.push_back((surf_eroded_[0] ? 1.0 : 0.0) + (surf_eroded_[1] ? 2.0 : 0.0));
     for (size_t pi = 0; pi < passes_.size(); ++pi)
       for (int32_t k = passes_[pi].first; k < passes_[pi].first + passes_[pi].count; ++k) {
         const Slave& sl = slaves_[k];
@@ -895,12 +908,13 @@ class PenaltySurface final : public weft::Contact {
   }
   bool restore_state(const std::vector<double>& in, std::string& why) override {
     if (seg_) return seg_->restore_state(in, why);
-    if (in.size() < 3 || in[0] != kStateVersion) {
-      why = "not a penalty_surface state of version 1";
+    if (in.size() < 3 || (in[0] != 1.0 && in[0] != kStateVersion)) {
+      why = "not a penalty_surface state of version 1 or 2";
       return false;
     }
+    const size_t header = in[0] == 1.0 ? 3 : kHeader;
     const size_t n = static_cast<size_t>(in[1]);
-    if (in.size() != 3 + kRecord * n) {
+    if (in.size() < header || in.size() != header + kRecord * n) {
       why = "penalty_surface state of the wrong size";
       return false;
     }
@@ -913,8 +927,11 @@ class PenaltySurface final : public weft::Contact {
     for (size_t pi = 0; pi < passes_.size(); ++pi)
       for (int32_t k = passes_[pi].first; k < passes_[pi].first + passes_[pi].count; ++k)
         where[pi * (max_node + 1) + slaves_[k].node] = k;
+    const int eroded_bits = header > 3 ? static_cast<int>(in[3]) : 0;
+    surf_eroded_[0] = (eroded_bits & 1) != 0;
+    surf_eroded_[1] = (eroded_bits & 2) != 0;
     for (size_t r = 0; r < n; ++r) {
-      const double* q = in.data() + 3 + kRecord * r;
+      const double* q = in.data() + header + kRecord * r;
       const size_t pi = static_cast<size_t>(q[0]);
       const int32_t node = static_cast<int32_t>(q[1]);
       if (pi >= passes_.size() || node < 0 || node > max_node || where[pi * (max_node + 1) + node] < 0) {
@@ -1239,6 +1256,62 @@ class PenaltySurface final : public weft::Contact {
             choose();
           }
         }
+        // Eroding contact, solid master faces: erosion leaves faces of live elements that meet
+        // only along an edge (a checkerboard of eroded and live elements around it: the corner
+        // of a perforation). A node just behind the face of one live element lies nearer to
+        // that shared edge, seen from outside a face of the other live element, than to the
+        // face it has penetrated, so the nearest-segment choice above takes the edge contact
+        // from outside (no contact) and the node goes on into the live element unresisted
+        // (ContactCases.eroding_plate_perforation_* at TSSFAC 0.8991: the cube's corner nodes
+        // a third of an element deep in the corner element of the hole by cycle 22). Where the
+        // choice gives no penetration, the nearest face the node is behind (projection inside,
+        // within the release depth) holds it instead. Only where the first choice has no
+        // contact, so a node the first choice holds is treated as before; and only against a
+        // master surface an erosion has changed (surf_eroded_), so that until then an ERODING
+        // contact is bitwise the AUTOMATIC one (tests/data/decks/fragment_plate_eroding.k,
+        // which erodes nothing, differed from cycle 2 on without a gate), and so is the pass
+        // against a body that does not erode (the bullet of examples/single_layer, whose
+        // yarns do: ero23's gate on any erosion of the contact changed its yarn nodes' choice).
+        // A node the fallback finds behind a face it was not held by last cycle is a late catch:
+        // it got there unresisted, while the first choice gave no contact. Pushed back out from
+        // its whole depth, it would be given k g^2 / 2 that no spring stored (ero23's fallback
+        // without this: lead_plate.k's sliding energy +0.023 -> -0.172 J, energy error 1.6e-4
+        // -> 8.4e-3), so its depth beyond what it had and what this step moved it in is booked
+        // as an offset (Slave::g_offset), as a re-bind's jump is: held from where it is caught.
+        bool late_catch = false;
+        if (surf_eroded_[p.master] && node_alive && reachable && best >= 0 &&
+            !(m.thickness && m.thickness[best] > 0.0)) {
+          const double tc0 = 0.5 * contact_thickness(p.master, 0.0, seg_cap(p.master, best)) + half_t_node;
+          const double sd0 = dot(xs - pr.point, pr.normal);
+          const double g0 = pr.inside ? tc0 - sd0 : (sd0 > 0.0 ? tc0 - pr.distance : -1.0);
+          if (!(g0 > 0.0)) {
+            int32_t behind = -1;
+            double behind_g = 0.0;
+            for (int32_t c = 0; c < candidate_count_[k]; ++c) {
+              const int32_t g = cand[c];
+              if (g == best || (m.alive && !m.alive[g])) continue;
+              if (m.thickness && m.thickness[g] > 0.0) continue;
+              project_segment(xs, x, m.segments + 4 * g, trial);
+              ++projected;
+              if (!trial.inside) continue;
+              if (slave_solid && dot(slave_geometry().normal, trial.normal) > 0.0) continue;
+              const double tc = 0.5 * contact_thickness(p.master, 0.0, seg_cap(p.master, g)) + half_t_node;
+              const double gg = tc - dot(xs - trial.point, trial.normal);
+              double release = std::sqrt(segment_area(x, m.segments + 4 * g));
+              if (m.depth && m.depth[g] > 0.0) release = std::min(release, m.depth[g]);
+              if (!(gg > 0.0) || gg > tc + kReleaseFraction * release) continue;
+              if (behind < 0 || gg < behind_g || (gg == behind_g && g < behind)) {
+                behind = g;
+                behind_g = gg;
+                pr = trial;
+              }
+            }
+            if (behind >= 0) {
+              late_catch = !sl.in_contact || sl.segment != behind;
+              best = behind;
+            }
+          }
+        }
         last_best_[k] = best;
         V3 f_new{};
         double g_contact = 0.0;  // the penetration, where in contact
@@ -1341,8 +1414,8 @@ class PenaltySurface final : public weft::Contact {
             // node had before the re-bind (its last penetration if it was in contact, else 0)
             // and beyond what its own motion into the face made in this step, -v_rel.n dt (a
             // node pressed on by the bullet must not be let in by a step at every re-bind:
-            // yarn strips erode every few cycles).
-            if (rebound) {
+            // yarn strips erode every few cycles). The same for a late catch (above).
+            if (rebound || late_catch) {
               const double before = sl.in_contact ? std::max(sl.gap - sl.g_offset, 0.0) : 0.0;
               const double moved_in = std::max(-dot(vrel, n), 0.0) * dt;
               sl.g_offset = std::max(g - before - moved_in, 0.0);
@@ -1887,6 +1960,20 @@ class PenaltySurface final : public weft::Contact {
   bool own_ready_ = false;
 
   bool single_, eroding_, one_way_;
+  // An eroding contact's surface that an erosion re-bound with other segments (the fallback in
+  // force() acts against it only); surf_sig_: its segments' signature at the last bind.
+  bool surf_eroded_[2] = {false, false};
+  uint64_t surf_sig_[2] = {0, 0};
+  // FNV-1a over the segments' node indices: tells a surface that erosion changed (faces of
+  // eroded elements left, newly exposed faces joined) from one it left as it was.
+  static uint64_t segment_signature(const weft::ContactSurface& sf) {
+    uint64_t h = 1469598103934665603ull;
+    for (int64_t i = 0; i < 4 * static_cast<int64_t>(sf.n_segments); ++i) {
+      h ^= static_cast<uint32_t>(sf.segments[i]);
+      h *= 1099511628211ull;
+    }
+    return h ^ static_cast<uint64_t>(sf.n_segments);
+  }
   bool one_sided_;  // non-automatic type: oriented segments; no thickness offset unless single (see the top)
   double fs_ = 0, fd_ = 0, dc_ = 0, vc_ = 0, vdc_ = 0, fsf_ = 1;
   double sfs_[2] = {1, 1}, sst_[2] = {0, 0}, sfst_[2] = {1, 1};
