@@ -304,7 +304,8 @@ TEST(RunState, restart_mid_contact_with_soft_1_and_friction_is_bitwise_the_unint
   auto in_contact = [](const RunState& st) {
     int n = 0;
     const auto& h = st.contact_state.at(0);
-    for (size_t r = 3; r + 22 <= h.size(); r += 22) n += h[r + 2] != 0.0 && h[r + 17] > 0.0;
+    // Records after the header: 3 values in version 1, 4 from version 2 (the eroded flags).
+    for (size_t r = h.at(0) == 1.0 ? 3 : 4; r + 22 <= h.size(); r += 22) n += h[r + 2] != 0.0 && h[r + 17] > 0.0;
     return n;
   };
   const std::string file = std::string(WEFT_BINARY_DIR) + "/tests/run_state_contact.state";
