@@ -307,12 +307,15 @@ class PenaltySurface final : public weft::Contact {
       std::fprintf(stderr,
                    "penalty_surface: %lld full and %lld incremental searches, %lld boxes and %lld "
                    "lists remade incrementally, %lld list patches, %lld lists remade in force(), "
-                   "%lld projections in force()\n",
+                   "%lld projections in force(); eroding fallback: %lld nodes held, %lld of "
+                   "them late catches (held with an offset)\n",
                    static_cast<long long>(stats_.full), static_cast<long long>(stats_.incremental),
                    static_cast<long long>(stats_.reboxed), static_cast<long long>(stats_.relisted),
                    static_cast<long long>(stats_.patched),
                    static_cast<long long>(stats_.force_relisted.load()),
-                   static_cast<long long>(stats_.projected));
+                   static_cast<long long>(stats_.projected),
+                   static_cast<long long>(stats_.fallback_held),
+                   static_cast<long long>(stats_.late_caught));
   }
 
   std::string describe() const override {
@@ -1073,8 +1076,9 @@ class PenaltySurface final : public weft::Contact {
       // node order by one thread, so the results are bitwise the same on any number of
       // threads (and the same as the serial loop).
       double stable_pass = std::numeric_limits<double>::infinity();
-      int64_t projected = 0;  // WEFT_CONTACT_STATS
-#pragma omp parallel reduction(min : stable_pass) reduction(+ : projected) if (p.count >= kParallelNodes)
+      int64_t projected = 0, fallback_held = 0, late_caught = 0;  // WEFT_CONTACT_STATS
+#pragma omp parallel reduction(min : stable_pass) reduction(+ : projected, fallback_held, late_caught) \
+    if (p.count >= kParallelNodes)
       {
       std::vector<NearBox>& near = near_[omp_get_thread_num()];
 #pragma omp for schedule(dynamic, 32)
@@ -1309,6 +1313,8 @@ class PenaltySurface final : public weft::Contact {
             if (behind >= 0) {
               late_catch = !sl.in_contact || sl.segment != behind;
               best = behind;
+              ++fallback_held;
+              late_caught += late_catch ? 1 : 0;
             }
           }
         }
@@ -1524,6 +1530,8 @@ class PenaltySurface final : public weft::Contact {
       }  // omp parallel
       stable = std::min(stable, stable_pass);
       stats_.projected += projected;
+      stats_.fallback_held += fallback_held;
+      stats_.late_caught += late_caught;
       // What the nodes give the model, in node order (the serial loop's order of sums).
       double* f = s.force;
       for (int32_t k = p.first; k < p.first + p.count; ++k) {
@@ -2062,6 +2070,9 @@ class PenaltySurface final : public weft::Contact {
   struct Stats {
     int64_t full = 0, incremental = 0, reboxed = 0, relisted = 0, patched = 0;
     int64_t projected = 0;  // projections of force()'s segment choice
+    // Eroding contacts' fallback (force()): nodes it held, and of those the late catches (held
+    // from where they were caught, the depth booked as an offset).
+    int64_t fallback_held = 0, late_caught = 0;
     // Lists remade in force() (a list cut to K that failed its check): the threads count, a
     // relaxed atomic (rare: no cost worth a per-thread count, and no result depends on it).
     std::atomic<int64_t> force_relisted{0};
