@@ -8,6 +8,7 @@
 #include <boost/math/distributions/normal.hpp>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
 
 namespace weft::gap {
@@ -1108,7 +1109,9 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
     Fit f;
     double p_all = 0, gain_held = 0;
     bool explains = false, helps_heldout = false, each_needed = true;
-    std::vector<std::string> rivals;  // effects that earned a step as well as the one taken
+    std::vector<std::string> rivals;  // effects that fit a step as well as the one taken
+    std::vector<Grid> rival_S;  // each rival's predictions in place of the one taken (empty: its fit failed)
+    std::vector<double> rival_dchi2;  // its chi^2 on both splits minus the one taken's
   };
   std::vector<Combo> combos;
   std::vector<const Effect*> stepwise_leads;  // tried stepwise: the pair search below skips them
@@ -1243,11 +1246,18 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
     std::sort(leads.begin(), leads.end(), [](const Attr* a, const Attr* b) {
       return a->f.chi2_cal + a->f.chi2_held < b->f.chi2_cal + b->f.chi2_held;
     });
-    for (size_t i = 1; i < leads.size(); ++i)
-      if (leads[i]->f.chi2_cal + leads[i]->f.chi2_held - (leads[0]->f.chi2_cal + leads[0]->f.chi2_held) >= lr_min) {
-        leads.resize(i);
-        break;
-      }
+    // Where a single effect explains the gap, the leads are it and its rivals (within the 1-dof
+    // threshold). Where none does, every eligible single is a lead: the gap needs two effects,
+    // and the single fits' order says nothing about which effects the best pair holds (a decoy
+    // that mimics parts of both true effects fits best alone; the stand-in's SRC 5e4 + FRIC 0.2:
+    // plastic anisotropy alone 115, rate hardening alone 144, the true pair never tried, the
+    // verdict a decoy pair). The combinations are judged against each other by their own fit.
+    if (!good.empty())
+      for (size_t i = 1; i < leads.size(); ++i)
+        if (leads[i]->f.chi2_cal + leads[i]->f.chi2_held - (leads[0]->f.chi2_cal + leads[0]->f.chi2_held) >= lr_min) {
+          leads.resize(i);
+          break;
+        }
     json jsw = json::array();
     if (opt.pairs)
       for (const Attr* lead : leads) {
@@ -1256,6 +1266,8 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
         const Fit* F = &fit_of.at(lead->e->name);
         json jl = {{"lead", lead->e->name}, {"steps", json::array()}};
         std::vector<std::string> step_rivals;
+        std::vector<Grid> cur_rival_S;
+        std::vector<double> cur_rival_dchi2;
         for (;;) {
           double p_all = 0;
           const bool expl = judge(*F, p_all);
@@ -1322,22 +1334,40 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
           // Another candidate that earned its place within the 1-dof threshold of the one taken
           // is a rival: the verdict becomes a tie (no rival may come close to a named effect).
           json jriv = json::array();
+          const double best_tot = best->chi2_cal + best->chi2_held;
+          auto add_rival = [&](const Effect* e, const Fit* fe, const char* why) {
+            json jr = {{"effect", e->name}, {"why", why}};
+            if (fe && fe->error.empty()) jr["chi2_both_splits_minus_taken"] = fe->chi2_cal + fe->chi2_held - best_tot;
+            jriv.push_back(jr);
+            step_rivals.push_back(e->name);
+            cur_rival_S.push_back(fe && fe->error.empty() ? fe->S : Grid());
+            cur_rival_dchi2.push_back(fe && fe->error.empty() ? fe->chi2_cal + fe->chi2_held - best_tot : 0.0);
+          };
           for (const auto& [e, tot] : earned)
-            if (e != best_e && tot - (best->chi2_cal + best->chi2_held) < lr_min) {
-              jriv.push_back(e->name);
-              step_rivals.push_back(e->name);
+            if (e != best_e && tot - best_tot < lr_min) {
+              std::vector<const Effect*> es = in;
+              es.push_back(e);
+              add_rival(e, &fit_set(es, F), "earned the step within the 1-dof threshold of the one taken");
             }
-          // So is an effect the rescreen credited within the 1-dof threshold of the one taken,
-          // above the threshold or not: the residual cannot tell the two apart (on the stand-in,
-          // friction at credit 9.9 beside plastic anisotropy's 11.4, threshold 10.6).
+          // An effect the rescreen credited within the 1-dof threshold of the one taken, above the
+          // threshold or not, is calibrated in its place (on the stand-in, friction at credit 9.9
+          // beside plastic anisotropy's 11.4, threshold 10.6): the credit is the linearised gain,
+          // the fit is the statistic, so it is a rival when that fit's chi^2 on both splits is
+          // within the 1-dof threshold of the one taken (the rule of rule 1 above and of the
+          // single effects' tie), or better. The credit alone made rivals that the fit rejects
+          // (SRC 5e4 + FRIC 0.2: rate hardening credited 53 beside hardening modulus's 58, its
+          // fit 9.8 worse on both splits).
           double best_credit = 0;
           for (const auto& [e, cr] : credited)
             if (e == best_e) best_credit = cr;
           for (const auto& [e, cr] : credited)
             if (e != best_e && cr > best_credit - lr_min &&
                 std::find(step_rivals.begin(), step_rivals.end(), e->name) == step_rivals.end()) {
-              jriv.push_back(e->name);
-              step_rivals.push_back(e->name);
+              std::vector<const Effect*> es = in;
+              es.push_back(e);
+              const Fit& fe = fit_set(es, F);
+              if (!fe.error.empty() || fe.chi2_cal + fe.chi2_held - best_tot < lr_min)
+                add_rival(e, &fe, "credited within the 1-dof threshold of the one taken, its fit as well");
             }
           if (!jriv.empty()) st["rivals"] = jriv;
           jl["steps"].push_back(st);
@@ -1352,6 +1382,8 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
           cb.gain_held = base.chi2_held - cb.f.chi2_held;
           cb.helps_heldout = !has_held_split || cb.gain_held > lr_min;
           cb.rivals = step_rivals;
+          cb.rival_S = cur_rival_S;
+          cb.rival_dchi2 = cur_rival_dchi2;
           combos.push_back(cb);
           jl["combination"] = key_of(in);
           jl["explains_gap"] = cb.explains;
@@ -1364,11 +1396,55 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
   std::vector<const Combo*> good_combos;
   for (const auto& cb : combos)
     if (cb.explains && cb.helps_heldout && cb.each_needed) good_combos.push_back(&cb);
-  std::sort(good_combos.begin(), good_combos.end(), [](const Combo* a, const Combo* b) {
+  std::stable_sort(good_combos.begin(), good_combos.end(), [](const Combo* a, const Combo* b) {
     return a->f.chi2_cal + a->f.chi2_held < b->f.chi2_cal + b->f.chi2_held;
   });
+  {
+    // The same combination reached from two leads (A then B, B then A) is one explanation: its
+    // best fit stays.
+    std::set<std::set<std::string>> seen;
+    std::vector<const Combo*> once;
+    for (const Combo* cb : good_combos) {
+      std::set<std::string> k;
+      for (const Effect* e : cb->effects) k.insert(e->name);
+      if (seen.insert(k).second) once.push_back(cb);
+    }
+    good_combos = once;
+  }
   Verdict& v = res.verdict;
   json jv;
+  // Where two tied explanations differ most, in units of what a measurement there would resolve
+  // (the median measurement uncertainty of that observable, with u_num): the case and observable
+  // to measure next. set: the verdict's separating_case / separating_observable take it.
+  // case_difference_chi2: the squared differences summed over that case's observables, what
+  // measuring the whole case adds to the two explanations' chi^2 difference in expectation when
+  // the first is true, before either is refitted (the refit takes some of it back: an upper
+  // estimate). may_separate: that plus their chi^2 difference now (both splits, the
+  // alternative's minus the one taken) exceeds the 1-dof threshold that made them a tie. false:
+  // measuring that case cannot break the tie, nor can any other single case of the campaign.
+  auto separate = [&](const Grid& A, const Grid& B, bool set, double dnow) {
+    double best_d = -1;
+    std::string cs, ob;
+    std::vector<double> case_d2(c.cases.size(), 0.0);
+    for (size_t ci = 0; ci < c.cases.size(); ++ci)
+      for (size_t o = 0; o < c.observables.size(); ++o) {
+        std::vector<double> um;
+        for (const auto& r : en.rows)
+          if (r.o == static_cast<int>(o)) um.push_back(r.um);
+        if (um.empty()) continue;
+        std::nth_element(um.begin(), um.begin() + um.size() / 2, um.end());
+        const double u = std::hypot(um[um.size() / 2], unum[ci][o]);
+        const double d = std::abs(A[ci][o] - B[ci][o]) / u;
+        if (!std::isfinite(d)) continue;
+        case_d2[ci] += d * d;
+        if (d > best_d) best_d = d, cs = c.cases[ci].name, ob = c.observables[o].name;
+      }
+    if (set) v.separating_case = cs, v.separating_observable = ob;
+    const int ci = cs.empty() ? -1 : c.case_index(cs);
+    const double cd2 = ci >= 0 ? case_d2[ci] : 0.0;
+    return json{{"case", cs}, {"observable", ob}, {"difference_sigma", best_d}, {"case_difference_chi2", cd2},
+                {"chi2_difference_now", dnow}, {"may_separate", dnow + cd2 > lr_min}};
+  };
   // ---- 5b. two effects: when no single effect explains the gap, the best single one is paired
   // with each other leading effect of the screening, and if no such pair explains it, every
   // pair among those leaders is tried (a strong second effect can push the right first one out
@@ -1507,6 +1583,9 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
     const double best_tot = bc->f.chi2_cal + bc->f.chi2_held;
     for (const Effect* e : bc->effects) v.effects.push_back(e->name);
     json alts = json::array();
+    // Each alternative with the measurement that would separate it from the combination taken
+    // (the first one's is the verdict's separating case), as for a tie of single effects.
+    json seps = json::array();
     for (size_t k = 1; k < good_combos.size(); ++k) {
       if (good_combos[k]->f.chi2_cal + good_combos[k]->f.chi2_held - best_tot >= lr_min) continue;
       std::string a;
@@ -1515,10 +1594,24 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
         if (std::find(v.effects.begin(), v.effects.end(), e->name) == v.effects.end()) v.effects.push_back(e->name);
       }
       alts.push_back(a);
+      json sp = separate(bc->f.S, good_combos[k]->f.S, seps.empty(),
+                         good_combos[k]->f.chi2_cal + good_combos[k]->f.chi2_held - best_tot);
+      sp["alternative"] = a;
+      seps.push_back(sp);
     }
-    for (const auto& r : bc->rivals) {
+    for (size_t k = 0; k < bc->rivals.size(); ++k) {
+      const auto& r = bc->rivals[k];
       alts.push_back("rival step: " + r);
       if (std::find(v.effects.begin(), v.effects.end(), r) == v.effects.end()) v.effects.push_back(r);
+      if (!bc->rival_S[k].empty()) {
+        json sp = separate(bc->f.S, bc->rival_S[k], seps.empty(), bc->rival_dchi2[k]);
+        sp["alternative"] = "rival step: " + r;
+        seps.push_back(sp);
+      }
+    }
+    if (!seps.empty()) {
+      jv["separating"] = seps.front();
+      jv["separating_each"] = seps;
     }
     v.kind = alts.empty() ? "named" : "tie";
     std::string what;
@@ -1576,6 +1669,8 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
                for (const Attr* a : dom)
                  if (a->f.chi2_cal + a->f.chi2_held - best_tot < lr_min) v.effects.push_back(a->e->name);
                v.kind = v.effects.size() == 1 ? "named" : "tie";
+               if (v.effects.size() > 1) jv["separating"] = separate(dom[0]->f.S, dom[1]->f.S, true,
+                                                                         dom[1]->f.chi2_cal + dom[1]->f.chi2_held - best_tot);
                char why[400];
                std::snprintf(why, sizeof why,
                              "no effect or pair brings the gap within u_val; %s removes %.0f %% of the gap's excess "
@@ -1603,28 +1698,9 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
         tied.push_back(good[k]);
     for (const auto* t : tied) v.effects.push_back(t->e->name);
     v.kind = tied.size() == 1 ? "named" : "tie";
-    if (tied.size() > 1) {
-      // Where the two best explanations differ most, in units of what a measurement there
-      // would resolve (the median measurement uncertainty of that observable, with u_num).
-      double best_d = -1;
-      for (size_t ci = 0; ci < c.cases.size(); ++ci)
-        for (size_t o = 0; o < c.observables.size(); ++o) {
-          std::vector<double> um;
-          for (const auto& r : en.rows)
-            if (r.o == static_cast<int>(o)) um.push_back(r.um);
-          if (um.empty()) continue;
-          std::nth_element(um.begin(), um.begin() + um.size() / 2, um.end());
-          const double u = std::hypot(um[um.size() / 2], unum[ci][o]);
-          const double d = std::abs(tied[0]->f.S[ci][o] - tied[1]->f.S[ci][o]) / u;
-          if (std::isfinite(d) && d > best_d) {
-            best_d = d;
-            v.separating_case = c.cases[ci].name;
-            v.separating_observable = c.observables[o].name;
-          }
-        }
-      jv["separating"] = {{"case", v.separating_case}, {"observable", v.separating_observable},
-                          {"difference_sigma", best_d}};
-    }
+    if (tied.size() > 1) jv["separating"] = separate(tied[0]->f.S, tied[1]->f.S, true,
+                                                     tied[1]->f.chi2_cal + tied[1]->f.chi2_held -
+                                                         tied[0]->f.chi2_cal - tied[0]->f.chi2_held);
     jv["numerical"] = best->e->numerical;
   }
   jv["kind"] = v.kind;
