@@ -1089,7 +1089,7 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
   // ---- 5a. forward (stepwise) attribution (issue 12): the screening's top_k cut decides only
   // which effects are calibrated alone first; after that, the lead (the best single effect that
   // passed the screening, is away from off and helps the held-out split, and each rival within
-  // the 1-dof threshold of it) is taken into the model, the rest of the catalogue is screened
+  // the 1-dof threshold of it; every such single where none explains the gap) is taken into the model, the rest of the catalogue is screened
   // again against what the lead's fit leaves (its span: the baseline plus the lead's parameter,
   // re-tuned for real as in step 4), and every effect credited beyond the screening's threshold
   // there is calibrated together with the lead. The best of them joins when the evidence asks
