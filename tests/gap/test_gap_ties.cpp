@@ -12,6 +12,7 @@
 #include "campaign.h"
 #include "diagnose.h"
 #include "model.h"
+#include "report.h"
 #include "synthetic.h"
 
 using namespace weft::gap;
@@ -158,7 +159,8 @@ TEST(GapTies, AStepwiseTieNamesTheCaseThatSeparatesItAndThatCaseDoes) {
     const double cd2 = sp["case_difference_chi2"], now = sp["chi2_difference_now"];
     EXPECT_GE(cd2, std::pow(sp["difference_sigma"].get<double>(), 2) - 1e-9);
     EXPECT_LT(now, kLr);  // a tie: the alternative within the threshold
-    EXPECT_EQ(sp["may_separate"].get<bool>(), now + cd2 > kLr);
+    EXPECT_GE(sp["best_case_difference_chi2"].get<double>(), cd2);
+    EXPECT_EQ(sp["may_separate"].get<bool>(), now + sp["best_case_difference_chi2"].get<double>() > kLr);
     if (!sp["may_separate"].get<bool>()) continue;
     ASSERT_EQ(c.cases[c.case_index(r.verdict.separating_case)].split, Split::probe) << v.dump();
     ++measured;
@@ -177,4 +179,26 @@ TEST(GapTies, AStepwiseTieNamesTheCaseThatSeparatesItAndThatCaseDoes) {
   EXPECT_GT(ties, 0);
   EXPECT_GT(measured, 0);
   EXPECT_GE(2 * broken, measured);
+}
+
+TEST(GapTies, ATieNoSingleCaseCanBreakSaysSo) {
+  // The softening step outside the catalogue (TSOFT 0.1): where thermal softening + friction
+  // ties with thermal softening + anisotropy, the two differ by less than a sigma at every case
+  // of the campaign, so no measurement of one more case can break the tie; the verdict, the text
+  // summary and the HTML say so instead of sending the reader to measure it.
+  int unbreakable = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    Campaign c = synth::stand_in();
+    synth::synthesize(c, {{"TSOFT", 0.1}}, seed);
+    AnalyticTaylor m(c);
+    const DiagnosisResult r = diagnose(c, m);
+    if (r.verdict.kind != "tie") continue;
+    const auto& sp = r.report["verdict"]["separating"];
+    if (sp["may_separate"].get<bool>()) continue;
+    ++unbreakable;
+    EXPECT_LT(sp["chi2_difference_now"].get<double>() + sp["best_case_difference_chi2"].get<double>(), kLr);
+    EXPECT_NE(summary_text(c, r).find("no single case separates them"), std::string::npos) << summary_text(c, r);
+    EXPECT_NE(report_html(c, r).find("measured, it still could not break the tie"), std::string::npos);
+  }
+  EXPECT_GT(unbreakable, 0) << "the case this test is about did not occur";
 }

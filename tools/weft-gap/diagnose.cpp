@@ -1419,9 +1419,10 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
   // case_difference_chi2: the squared differences summed over that case's observables, what
   // measuring the whole case adds to the two explanations' chi^2 difference in expectation when
   // the first is true, before either is refitted (the refit takes some of it back: an upper
-  // estimate). may_separate: that plus their chi^2 difference now (both splits, the
-  // alternative's minus the one taken) exceeds the 1-dof threshold that made them a tie. false:
-  // measuring that case cannot break the tie, nor can any other single case of the campaign.
+  // estimate). may_separate: the largest such sum over the campaign's cases (best_case, it may
+  // differ from the case of the largest single difference) plus their chi^2 difference now (both
+  // splits, the alternative's minus the one taken) exceeds the 1-dof threshold that made them a
+  // tie. false: no single case of the campaign, measured, can break the tie.
   auto separate = [&](const Grid& A, const Grid& B, bool set, double dnow) {
     double best_d = -1;
     std::string cs, ob;
@@ -1442,8 +1443,11 @@ DiagnosisResult diagnose(const Campaign& c, GapModel& model, const DiagnoseOptio
     if (set) v.separating_case = cs, v.separating_observable = ob;
     const int ci = cs.empty() ? -1 : c.case_index(cs);
     const double cd2 = ci >= 0 ? case_d2[ci] : 0.0;
+    const size_t bc = std::max_element(case_d2.begin(), case_d2.end()) - case_d2.begin();
+    const double bd2 = case_d2.empty() ? 0.0 : case_d2[bc];
     return json{{"case", cs}, {"observable", ob}, {"difference_sigma", best_d}, {"case_difference_chi2", cd2},
-                {"chi2_difference_now", dnow}, {"may_separate", dnow + cd2 > lr_min}};
+                {"best_case", case_d2.empty() ? std::string() : c.cases[bc].name}, {"best_case_difference_chi2", bd2},
+                {"chi2_difference_now", dnow}, {"may_separate", dnow + bd2 > lr_min}};
   };
   // ---- 5b. two effects: when no single effect explains the gap, the best single one is paired
   // with each other leading effect of the screening, and if no such pair explains it, every

@@ -79,9 +79,11 @@ std::string summary_text(const Campaign& c, const DiagnosisResult& r) {
   s << "verdict: " << v["kind"].get<std::string>();
   if (v.contains("effects"))
     for (const auto& e : v["effects"]) s << " " << e.get<std::string>();
+  // may_separate false: even that case, measured, cannot break the tie (diagnose.cpp, separate).
   if (v.contains("separating"))
     s << " (separated best by " << v["separating"]["observable"].get<std::string>() << " of case "
-      << v["separating"]["case"].get<std::string>() << ")";
+      << v["separating"]["case"].get<std::string>()
+      << (v["separating"].value("may_separate", true) ? "" : "; no single case separates them") << ")";
   if (v.contains("best_partial")) s << " (best partial: " << v["best_partial"].get<std::string>() << ")";
   s << "\n";
   if (v.contains("why")) s << "  " << v["why"].get<std::string>() << "\n";
@@ -166,7 +168,8 @@ std::string report_html(const Campaign& c, const DiagnosisResult& r) {
   if (v.contains("separating"))
     h << "<li>tie separated best by " << esc(v["separating"]["observable"].get<std::string>()) << " of case "
       << esc(v["separating"]["case"].get<std::string>()) << " ("
-      << fmt("%.1f", v["separating"]["difference_sigma"].get<double>()) << " sigma apart)</li>";
+      << fmt("%.1f", v["separating"]["difference_sigma"].get<double>()) << " sigma apart"
+      << (v["separating"].value("may_separate", true) ? "" : "; measured, it still could not break the tie") << ")</li>";
   else if (nr == 0)
     h << "<li>none: no two screened signatures are parallel beyond cos " << fmt("%.2f", c.settings.parallel_cos)
       << "</li>";
