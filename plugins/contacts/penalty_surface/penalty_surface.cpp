@@ -443,6 +443,12 @@ class PenaltySurface final : public weft::Contact {
         for (int32_t k = op.first; k < op.first + op.count; ++k) where[old_slaves[k].node] = -1;
       }
     }
+    slave_node_.resize(slaves_.size());
+    slave_local_.resize(slaves_.size());
+    for (size_t k = 0; k < slaves_.size(); ++k) {
+      slave_node_[k] = slaves_[k].node;
+      slave_local_[k] = slaves_[k].local;
+    }
     candidates_.assign(slaves_.size() * static_cast<size_t>(max_candidates_), -1);
     candidate_count_.assign(slaves_.size(), 0);
     last_best_.assign(slaves_.size(), -1);
@@ -503,7 +509,15 @@ class PenaltySurface final : public weft::Contact {
     if (bsort_ > 0 && s.cycle - last_search_cycle_ >= bsort_) return true;
     double grow_seg = 0.0, change_seg = 0.0, grow_node = 0.0;
     thickness_change(grow_seg, change_seg, grow_node);
-    return frame_motion(s.nodes.x).total() + grow_seg + grow_node >= margin_;
+    // Most cycles the box of the displacements alone shows that no pair can have used up the
+    // margin (motion_bound: an upper bound of frame_motion().total(), one pass over the nodes
+    // instead of two); the exact motion is made only where it does not. The same answer
+    // either way (IEEE addition is monotone: bound + grow < margin implies total + grow <
+    // margin), so the searches fall on the same cycles (issue 9, cont24).
+    double lo[3], hi[3];
+    motion_box(s.nodes.x, lo, hi);
+    if (motion_bound(lo, hi) + grow_seg + grow_node < margin_) return false;
+    return motion_from_box(s.nodes.x, lo, hi).total() + grow_seg + grow_node >= margin_;
   }
   // The motion since the boxes and lists were made, in a common frame: a translation u of
   // every position changes no distance, so a pair's distance has changed by at most
@@ -516,8 +530,29 @@ class PenaltySurface final : public weft::Contact {
     double box = 0.0;         // largest |db - u| of a segment node
     double total() const { return list + box; }
   };
-  Motion frame_motion(const double* x) const {
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  // frame_motion's two passes: the box of all displacements (motion_box), then their largest
+  // distances from its centre (motion_from_box).
+  // (The slaves' node and local indices from their compact copies: a Slave record is three
+  // cache lines, and these passes run every cycle over every slave node.)
+  template <class F>
+  void each_list(const double* x, F&& f) const {
+    for (const Pass& p : passes_) {
+      const weft::ContactSurface& ss = surf_[p.slave];
+      for (int32_t k = p.first; k < p.first + p.count; ++k) {
+        if (ss.node_alive && !ss.node_alive[slave_local_[k]]) continue;
+        f(load(x, slave_node_[k]) - load(x_list_.data(), k));
+      }
+    }
+  }
+  template <class F>
+  void each_box(const double* x, F&& f) const {
+    for (const int32_t i : tracked_) f(load(x, i) - load(x_box_.data(), i));
+  }
+  void motion_box(const double* x, double (&lo)[3], double (&hi)[3]) const {
+    for (int q = 0; q < 3; ++q) {
+      lo[q] = INFINITY;
+      hi[q] = -INFINITY;
+    }
     auto extend = [&](V3 d) {
       const double c[3] = {d.x, d.y, d.z};
       for (int q = 0; q < 3; ++q) {
@@ -525,29 +560,40 @@ class PenaltySurface final : public weft::Contact {
         hi[q] = std::max(hi[q], c[q]);
       }
     };
-    auto each_list = [&](auto&& f) {
-      for (const Pass& p : passes_) {
-        const weft::ContactSurface& ss = surf_[p.slave];
-        for (int32_t k = p.first; k < p.first + p.count; ++k) {
-          if (ss.node_alive && !ss.node_alive[slaves_[k].local]) continue;
-          f(load(x, slaves_[k].node) - load(x_list_.data(), k));
-        }
-      }
-    };
-    auto each_box = [&](auto&& f) {
-      for (const int32_t i : tracked_) f(load(x, i) - load(x_box_.data(), i));
-    };
-    each_list(extend);
-    each_box(extend);
+    each_list(x, extend);
+    each_box(x, extend);
+  }
+  // An upper bound of motion_from_box(x, lo, hi).total() from the box alone: every
+  // displacement d lies in [lo, hi] (the same computed bits), so each component of the
+  // computed d - u is at most (1 + eps) max(hi - u, u - lo) in magnitude, and each of the two
+  // terms of total() at most the length h of that vector (1 + 1e-9, as there); the factor
+  // 1 + 1e-11 covers the few roundings of h and of the terms' sum (each 1e-16 relative), the
+  // 1e-150 what underflow of a square could lose.
+  double motion_bound(const double (&lo)[3], const double (&hi)[3]) const {
+    if (!(lo[0] <= hi[0])) return 0.0;
+    double h2 = 0.0;
+    for (int q = 0; q < 3; ++q) {
+      const double u = 0.5 * (lo[q] + hi[q]);
+      const double h = std::max(hi[q] - u, u - lo[q]);
+      h2 += h * h;
+    }
+    return 2.0 * std::sqrt(h2) * (1.0 + 1e-9) * (1.0 + 1e-11) + 1e-150;
+  }
+  Motion motion_from_box(const double* x, const double (&lo)[3], const double (&hi)[3]) const {
     Motion m;
     if (!(lo[0] <= hi[0])) return m;
     m.u = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
     double l2 = 0.0, b2 = 0.0;
-    each_list([&](V3 d) { l2 = std::max(l2, dot(d - m.u, d - m.u)); });
-    each_box([&](V3 d) { b2 = std::max(b2, dot(d - m.u, d - m.u)); });
+    each_list(x, [&](V3 d) { l2 = std::max(l2, dot(d - m.u, d - m.u)); });
+    each_box(x, [&](V3 d) { b2 = std::max(b2, dot(d - m.u, d - m.u)); });
     m.list = std::sqrt(l2) * (1.0 + 1e-9);
     m.box = std::sqrt(b2) * (1.0 + 1e-9);
     return m;
+  }
+  Motion frame_motion(const double* x) const {
+    double lo[3], hi[3];
+    motion_box(x, lo, hi);
+    return motion_from_box(x, lo, hi);
   }
 
   // Calls f(length) for every non-zero edge of the live master segments at the positions x.
@@ -1025,13 +1071,21 @@ class PenaltySurface final : public weft::Contact {
     int32_t active = 0;
     const bool friction = fsf_ * std::max(fs_, fd_) > 0.0;
     // Largest relative motion of a node and a segment in one step (reach test below).
-    double vmax2 = 0.0;
-    if (v)
-      for (const int32_t i : tracked_) vmax2 = std::max(vmax2, dot(load(v, i), load(v, i)));
+    // One pass over the tracked nodes for the largest speed, |x| (distance_round_off) and
+    // displacement since the search (max_displacement): the same maxima as the three loops of
+    // those functions, so the same bits.
+    double vmax2 = 0.0, x_max = 0.0, disp2 = 0.0;
+    for (size_t t = 0; t < tracked_.size(); ++t) {
+      const int32_t i = tracked_[t];
+      if (v) vmax2 = std::max(vmax2, dot(load(v, i), load(v, i)));
+      for (int c = 0; c < 3; ++c) x_max = std::max(x_max, std::abs(x[3 * i + c]));
+      const V3 d = load(x, i) - load(x_at_search_.data(), static_cast<int32_t>(t));
+      disp2 = std::max(disp2, dot(d, d));
+    }
     const double step_motion = 2.0 * std::sqrt(vmax2) * dt;
-    const double round_off = distance_round_off(x);
+    const double round_off = 64.0 * std::numeric_limits<double>::epsilon() * x_max;
     // Drift of the keys since the search (the lists' check below).
-    d_max_ = std::max(d_max_, max_displacement(x));
+    d_max_ = std::max(d_max_, std::sqrt(disp2) * (1.0 + 1e-9));
     double grow_seg = 0.0, change_seg = 0.0, grow_node = 0.0;
     thickness_change(grow_seg, change_seg, grow_node);
     const double drift = 2.0 * d_max_ + change_seg;
@@ -2034,6 +2088,7 @@ class PenaltySurface final : public weft::Contact {
     bool contact = false, worked = false;
   };
   std::vector<SlaveOut> out_;  // [slaves]
+  std::vector<int32_t> slave_node_, slave_local_;  // [slaves] Slave::node, Slave::local
   int only_pass_ = -1;  // >= 0: force() runs this pass only (initial_moves)
   std::vector<double> thickness_at_search_[2];       // [segments] contact thickness per side
   std::vector<double> node_thickness_at_search_[2];  // [nodes]
