@@ -450,6 +450,9 @@ class PenaltySurface final : public weft::Contact {
       slave_local_[k] = slaves_[k].local;
     }
     candidates_.assign(slaves_.size() * static_cast<size_t>(max_candidates_), -1);
+    left_out_.assign(slaves_.size() * static_cast<size_t>(kLeftOut), -1);
+    left_out_count_.assign(slaves_.size(), -1);
+    left_out_ref_.assign(slaves_.size(), 0.0);
     candidate_count_.assign(slaves_.size(), 0);
     last_best_.assign(slaves_.size(), -1);
     excluded_.assign(slaves_.size(), std::numeric_limits<double>::infinity());
@@ -470,6 +473,7 @@ class PenaltySurface final : public weft::Contact {
     const size_t top = tracked_.empty() ? 0 : static_cast<size_t>(tracked_.back()) + 1;
     x_box_.assign(3 * top, 0.0);
     moved_.assign(top, 0);
+    disp_.assign(3 * top, 0.0);
     searched_ = false;
     own_ready_ = false;
     grids_.resize(passes_.size());
@@ -778,6 +782,8 @@ class PenaltySurface final : public weft::Contact {
       return false;
 
     ++stats_.incremental;
+    // (own_drift holds for lists of a full search only: INCR 1 keeps the global bound.)
+    std::fill(left_out_count_.begin(), left_out_count_.end(), -1);
     const double interval_drift = 2.0 * std::max(d_max_, max_displacement(x));
     double grow_seg = 0.0, change_seg = 0.0, grow_node = 0.0;
     thickness_change(grow_seg, change_seg, grow_node);
@@ -857,6 +863,7 @@ class PenaltySurface final : public weft::Contact {
           if (relist_[k]) {
             for (int c = 0; c < 3; ++c) x_list_[3 * k + c] = x[3 * slaves_[k].node + c];
             node_candidates(pi, k, x, round_off, near);
+            left_out_count_[k] = -1;  // own_drift: full searches only
             d_ref_[k] = change_seg;
           } else if (excluded_[k] < std::numeric_limits<double>::infinity()) {
             d_ref_[k] += interval_drift;
@@ -1080,6 +1087,9 @@ class PenaltySurface final : public weft::Contact {
       if (v) vmax2 = std::max(vmax2, dot(load(v, i), load(v, i)));
       for (int c = 0; c < 3; ++c) x_max = std::max(x_max, std::abs(x[3 * i + c]));
       const V3 d = load(x, i) - load(x_at_search_.data(), static_cast<int32_t>(t));
+      disp_[3 * static_cast<size_t>(i)] = d.x;
+      disp_[3 * static_cast<size_t>(i) + 1] = d.y;
+      disp_[3 * static_cast<size_t>(i) + 2] = d.z;
       disp2 = std::max(disp2, dot(d, d));
     }
     const double step_motion = 2.0 * std::sqrt(vmax2) * dt;
@@ -1282,12 +1292,16 @@ class PenaltySurface final : public weft::Contact {
           }
           // (kInsideBins + 1 bins: a left-out segment must rank below the best, not only
           // score below it.)
-          if (!(excluded_[k] - drift - d_ref_[k] >
-                limit + 1e-9 * (std::abs(limit) + length_scale_) + 2.0 * round_off +
-                    (kInsideBins + 1.0) * rank_bin_)) {
+          const double bar = limit + 1e-9 * (std::abs(limit) + length_scale_) + 2.0 * round_off +
+                             (kInsideBins + 1.0) * rank_bin_;
+          if (!(excluded_[k] - drift - d_ref_[k] > bar) && !(excluded_[k] - own_drift(k, m, round_off) - change_seg > bar)) {
             // Its list position (needs_search); only this node's entry is written.
             for (int c = 0; c < 3; ++c) x_list_[3 * k + c] = x[3 * sl.node + c];
             node_candidates(pi, k, x, round_off, near);
+            // Made now: own_drift adds the left-out segments' motion from the search to now.
+            // (change_seg: the keys were made with this cycle's half thicknesses.)
+            left_out_ref_[k] = 0.0;
+            left_out_ref_[k] = own_drift(k, m, round_off) + change_seg;
             stats_.force_relisted.fetch_add(1, std::memory_order_relaxed);
             d_ref_[k] = drift;
             choose();
@@ -1702,6 +1716,7 @@ class PenaltySurface final : public weft::Contact {
       for (int32_t k = p.first; k < p.first + p.count; ++k) {
         node_candidates(pi, k, x, round_off, near);
         d_ref_[k] = 0.0;
+        left_out_ref_[k] = 0.0;
       }
     }
   }
@@ -1719,6 +1734,7 @@ class PenaltySurface final : public weft::Contact {
     {
       candidate_count_[k] = 0;
       excluded_[k] = std::numeric_limits<double>::infinity();
+      left_out_count_[k] = -1;
       const Slave& sl = slaves_[k];
       if (ss.node_alive && !ss.node_alive[sl.local]) return;
       const V3 xs = load(x, sl.node);
@@ -1802,6 +1818,18 @@ class PenaltySurface final : public weft::Contact {
       candidate_count_[k] = count;
       // Less the round-off of the keys compared.
       excluded_[k] = excluded - 2.0 * round_off;
+      // The segments left out (own_drift): every in-box segment not in the list.
+      int32_t* lo = left_out_.data() + static_cast<size_t>(k) * kLeftOut;
+      int32_t n_out = 0;
+      for (const NearBox& nb : near) {
+        if (std::find(cand, cand + count, nb.segment) != cand + count) continue;
+        if (n_out == kLeftOut) {
+          n_out = -1;
+          break;
+        }
+        lo[n_out++] = nb.segment;
+      }
+      left_out_count_[k] = n_out;
     }
   }
 
@@ -1927,6 +1955,45 @@ class PenaltySurface final : public weft::Contact {
     make_frame(x, surf_[side].segments + 4 * g, round_off, tmp);
     return tmp;
   }
+  // The drift of the keys a cut list left out, from the motion of that node and of those
+  // segments' nodes only (issue 9, cont24). The key of a pair (node k, segment g) is its
+  // distance less half_seg; a common translation changes no distance, and the distance from a
+  // point to a segment (the convex combinations of its nodes) changes by at most the point's
+  // displacement plus the largest of the nodes' (the same convex combination, moved), so in
+  // the frame of node k: since the search the key changed by at most max over the left-out
+  // segments' nodes j of |D_j - D_k| (D = x - x_at_search, disp_) + the change of half_seg
+  // (change_seg, added by the caller). The global bound (2 x the largest displacement of any
+  // node since the search) is this with the fastest node of the model for both: on the
+  // bench's decks the slug's, so every cut list was remade as if the slug were next to it.
+  // A list remade in force() at cycle R (list position x_k(R)): the change since R is at
+  // most max_j |(D_j - D_j(R)) - (D_k - D_k(R))| <= max_j |D_j - D_k| + max_j |D_j(R) -
+  // D_k(R)|, the second term kept at R (left_out_ref_, with the change of half_seg up to R).
+  // Plus round_off for the displacements'
+  // own round-off (each below eps |x|). Infinite (the global bound decides) for lists of an
+  // incremental search and those with more than kLeftOut left out. Where it keeps a list the
+  // global bound would remake, no left-out segment can have come within the bar, so the
+  // remade list would give the same choice (a strict order over the candidates, bench/README.md
+  // speed14): the results are the same, only fewer lists are remade.
+  static constexpr int32_t kLeftOut = 32;  // left-out segments kept per cut list (more: -1)
+  double own_drift(int32_t k, const weft::ContactSurface& m, double round_off) const {
+    const int32_t n = left_out_count_[k];
+    if (n < 0) return std::numeric_limits<double>::infinity();
+    const V3 dk = load(disp_.data(), slave_node_[k]);
+    double d2 = 0.0;
+    const int32_t* lo = left_out_.data() + static_cast<size_t>(k) * kLeftOut;
+    for (int32_t q = 0; q < n; ++q) {
+      const int32_t* sg = m.segments + 4 * lo[q];
+      for (int c = 0; c < 4; ++c) {
+        const V3 r = load(disp_.data(), sg[c]) - dk;
+        d2 = std::max(d2, dot(r, r));
+      }
+    }
+    return std::sqrt(d2) * (1.0 + 1e-9) + round_off + left_out_ref_[k];
+  }
+  std::vector<int32_t> left_out_;        // [slaves x kLeftOut] the segments a cut list left out
+  std::vector<int32_t> left_out_count_;  // [slaves] how many; -1: not held (see own_drift)
+  std::vector<double> left_out_ref_;     // [slaves] their nodes' displacement at a remake in force()
+  std::vector<double> disp_;             // [3 x node] x - x_at_search of the tracked nodes (force())
   // Each slave node's segment of the last cycle (-1: none): force() projects it first. An
   // order only, no result depends on it (not saved with the run state).
   std::vector<int32_t> last_best_;
