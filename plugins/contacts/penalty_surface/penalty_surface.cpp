@@ -453,7 +453,16 @@ class PenaltySurface final : public weft::Contact {
         for (int32_t k = op.first; k < op.first + op.count; ++k) where[old_slaves[k].node] = -1;
       }
     }
+    slave_node_.resize(slaves_.size());
+    slave_local_.resize(slaves_.size());
+    for (size_t k = 0; k < slaves_.size(); ++k) {
+      slave_node_[k] = slaves_[k].node;
+      slave_local_[k] = slaves_[k].local;
+    }
     candidates_.assign(slaves_.size() * static_cast<size_t>(max_candidates_), -1);
+    left_out_.assign(slaves_.size() * static_cast<size_t>(kLeftOut), -1);
+    left_out_count_.assign(slaves_.size(), -1);
+    left_out_ref_.assign(slaves_.size(), 0.0);
     candidate_count_.assign(slaves_.size(), 0);
     last_best_.assign(slaves_.size(), -1);
     excluded_.assign(slaves_.size(), std::numeric_limits<double>::infinity());
@@ -474,6 +483,7 @@ class PenaltySurface final : public weft::Contact {
     const size_t top = tracked_.empty() ? 0 : static_cast<size_t>(tracked_.back()) + 1;
     x_box_.assign(3 * top, 0.0);
     moved_.assign(top, 0);
+    disp_.assign(3 * top, 0.0);
     searched_ = false;
     own_ready_ = false;
     grids_.resize(passes_.size());
@@ -513,7 +523,15 @@ class PenaltySurface final : public weft::Contact {
     if (bsort_ > 0 && s.cycle - last_search_cycle_ >= bsort_) return true;
     double grow_seg = 0.0, change_seg = 0.0, grow_node = 0.0;
     thickness_change(grow_seg, change_seg, grow_node);
-    return frame_motion(s.nodes.x).total() + grow_seg + grow_node >= margin_;
+    // Most cycles the box of the displacements alone shows that no pair can have used up the
+    // margin (motion_bound: an upper bound of frame_motion().total(), one pass over the nodes
+    // instead of two); the exact motion is made only where it does not. The same answer
+    // either way (IEEE addition is monotone: bound + grow < margin implies total + grow <
+    // margin), so the searches fall on the same cycles (issue 9, cont24).
+    double lo[3], hi[3];
+    motion_box(s.nodes.x, lo, hi);
+    if (motion_bound(lo, hi) + grow_seg + grow_node < margin_) return false;
+    return motion_from_box(s.nodes.x, lo, hi).total() + grow_seg + grow_node >= margin_;
   }
   // The motion since the boxes and lists were made, in a common frame: a translation u of
   // every position changes no distance, so a pair's distance has changed by at most
@@ -526,8 +544,29 @@ class PenaltySurface final : public weft::Contact {
     double box = 0.0;         // largest |db - u| of a segment node
     double total() const { return list + box; }
   };
-  Motion frame_motion(const double* x) const {
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  // frame_motion's two passes: the box of all displacements (motion_box), then their largest
+  // distances from its centre (motion_from_box).
+  // (The slaves' node and local indices from their compact copies: a Slave record is three
+  // cache lines, and these passes run every cycle over every slave node.)
+  template <class F>
+  void each_list(const double* x, F&& f) const {
+    for (const Pass& p : passes_) {
+      const weft::ContactSurface& ss = surf_[p.slave];
+      for (int32_t k = p.first; k < p.first + p.count; ++k) {
+        if (ss.node_alive && !ss.node_alive[slave_local_[k]]) continue;
+        f(load(x, slave_node_[k]) - load(x_list_.data(), k));
+      }
+    }
+  }
+  template <class F>
+  void each_box(const double* x, F&& f) const {
+    for (const int32_t i : tracked_) f(load(x, i) - load(x_box_.data(), i));
+  }
+  void motion_box(const double* x, double (&lo)[3], double (&hi)[3]) const {
+    for (int q = 0; q < 3; ++q) {
+      lo[q] = INFINITY;
+      hi[q] = -INFINITY;
+    }
     auto extend = [&](V3 d) {
       const double c[3] = {d.x, d.y, d.z};
       for (int q = 0; q < 3; ++q) {
@@ -535,29 +574,40 @@ class PenaltySurface final : public weft::Contact {
         hi[q] = std::max(hi[q], c[q]);
       }
     };
-    auto each_list = [&](auto&& f) {
-      for (const Pass& p : passes_) {
-        const weft::ContactSurface& ss = surf_[p.slave];
-        for (int32_t k = p.first; k < p.first + p.count; ++k) {
-          if (ss.node_alive && !ss.node_alive[slaves_[k].local]) continue;
-          f(load(x, slaves_[k].node) - load(x_list_.data(), k));
-        }
-      }
-    };
-    auto each_box = [&](auto&& f) {
-      for (const int32_t i : tracked_) f(load(x, i) - load(x_box_.data(), i));
-    };
-    each_list(extend);
-    each_box(extend);
+    each_list(x, extend);
+    each_box(x, extend);
+  }
+  // An upper bound of motion_from_box(x, lo, hi).total() from the box alone: every
+  // displacement d lies in [lo, hi] (the same computed bits), so each component of the
+  // computed d - u is at most (1 + eps) max(hi - u, u - lo) in magnitude, and each of the two
+  // terms of total() at most the length h of that vector (1 + 1e-9, as there); the factor
+  // 1 + 1e-11 covers the few roundings of h and of the terms' sum (each 1e-16 relative), the
+  // 1e-150 what underflow of a square could lose.
+  double motion_bound(const double (&lo)[3], const double (&hi)[3]) const {
+    if (!(lo[0] <= hi[0])) return 0.0;
+    double h2 = 0.0;
+    for (int q = 0; q < 3; ++q) {
+      const double u = 0.5 * (lo[q] + hi[q]);
+      const double h = std::max(hi[q] - u, u - lo[q]);
+      h2 += h * h;
+    }
+    return 2.0 * std::sqrt(h2) * (1.0 + 1e-9) * (1.0 + 1e-11) + 1e-150;
+  }
+  Motion motion_from_box(const double* x, const double (&lo)[3], const double (&hi)[3]) const {
     Motion m;
     if (!(lo[0] <= hi[0])) return m;
     m.u = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
     double l2 = 0.0, b2 = 0.0;
-    each_list([&](V3 d) { l2 = std::max(l2, dot(d - m.u, d - m.u)); });
-    each_box([&](V3 d) { b2 = std::max(b2, dot(d - m.u, d - m.u)); });
+    each_list(x, [&](V3 d) { l2 = std::max(l2, dot(d - m.u, d - m.u)); });
+    each_box(x, [&](V3 d) { b2 = std::max(b2, dot(d - m.u, d - m.u)); });
     m.list = std::sqrt(l2) * (1.0 + 1e-9);
     m.box = std::sqrt(b2) * (1.0 + 1e-9);
     return m;
+  }
+  Motion frame_motion(const double* x) const {
+    double lo[3], hi[3];
+    motion_box(x, lo, hi);
+    return motion_from_box(x, lo, hi);
   }
 
   // Calls f(length) for every non-zero edge of the live master segments at the positions x.
@@ -742,6 +792,8 @@ class PenaltySurface final : public weft::Contact {
       return false;
 
     ++stats_.incremental;
+    // (own_drift holds for lists of a full search only: INCR 1 keeps the global bound.)
+    std::fill(left_out_count_.begin(), left_out_count_.end(), -1);
     const double interval_drift = 2.0 * std::max(d_max_, max_displacement(x));
     double grow_seg = 0.0, change_seg = 0.0, grow_node = 0.0;
     thickness_change(grow_seg, change_seg, grow_node);
@@ -821,6 +873,7 @@ class PenaltySurface final : public weft::Contact {
           if (relist_[k]) {
             for (int c = 0; c < 3; ++c) x_list_[3 * k + c] = x[3 * slaves_[k].node + c];
             node_candidates(pi, k, x, round_off, near);
+            left_out_count_[k] = -1;  // own_drift: full searches only
             d_ref_[k] = change_seg;
           } else if (excluded_[k] < std::numeric_limits<double>::infinity()) {
             d_ref_[k] += interval_drift;
@@ -1045,13 +1098,24 @@ class PenaltySurface final : public weft::Contact {
     int32_t active = 0;
     const bool friction = fsf_ * std::max(fs_, fd_) > 0.0;
     // Largest relative motion of a node and a segment in one step (reach test below).
-    double vmax2 = 0.0;
-    if (v)
-      for (const int32_t i : tracked_) vmax2 = std::max(vmax2, dot(load(v, i), load(v, i)));
+    // One pass over the tracked nodes for the largest speed, |x| (distance_round_off) and
+    // displacement since the search (max_displacement): the same maxima as the three loops of
+    // those functions, so the same bits.
+    double vmax2 = 0.0, x_max = 0.0, disp2 = 0.0;
+    for (size_t t = 0; t < tracked_.size(); ++t) {
+      const int32_t i = tracked_[t];
+      if (v) vmax2 = std::max(vmax2, dot(load(v, i), load(v, i)));
+      for (int c = 0; c < 3; ++c) x_max = std::max(x_max, std::abs(x[3 * i + c]));
+      const V3 d = load(x, i) - load(x_at_search_.data(), static_cast<int32_t>(t));
+      disp_[3 * static_cast<size_t>(i)] = d.x;
+      disp_[3 * static_cast<size_t>(i) + 1] = d.y;
+      disp_[3 * static_cast<size_t>(i) + 2] = d.z;
+      disp2 = std::max(disp2, dot(d, d));
+    }
     const double step_motion = 2.0 * std::sqrt(vmax2) * dt;
-    const double round_off = distance_round_off(x);
+    const double round_off = 64.0 * std::numeric_limits<double>::epsilon() * x_max;
     // Drift of the keys since the search (the lists' check below).
-    d_max_ = std::max(d_max_, max_displacement(x));
+    d_max_ = std::max(d_max_, std::sqrt(disp2) * (1.0 + 1e-9));
     double grow_seg = 0.0, change_seg = 0.0, grow_node = 0.0;
     thickness_change(grow_seg, change_seg, grow_node);
     const double drift = 2.0 * d_max_ + change_seg;
@@ -1249,12 +1313,16 @@ class PenaltySurface final : public weft::Contact {
           }
           // (kInsideBins + 1 bins: a left-out segment must rank below the best, not only
           // score below it.)
-          if (!(excluded_[k] - drift - d_ref_[k] >
-                limit + 1e-9 * (std::abs(limit) + length_scale_) + 2.0 * round_off +
-                    (kInsideBins + 1.0) * rank_bin_)) {
+          const double bar = limit + 1e-9 * (std::abs(limit) + length_scale_) + 2.0 * round_off +
+                             (kInsideBins + 1.0) * rank_bin_;
+          if (!(excluded_[k] - drift - d_ref_[k] > bar) && !(excluded_[k] - own_drift(k, m, round_off) - change_seg > bar)) {
             // Its list position (needs_search); only this node's entry is written.
             for (int c = 0; c < 3; ++c) x_list_[3 * k + c] = x[3 * sl.node + c];
             node_candidates(pi, k, x, round_off, near);
+            // Made now: own_drift adds the left-out segments' motion from the search to now.
+            // (change_seg: the keys were made with this cycle's half thicknesses.)
+            left_out_ref_[k] = 0.0;
+            left_out_ref_[k] = own_drift(k, m, round_off) + change_seg;
             stats_.force_relisted.fetch_add(1, std::memory_order_relaxed);
             d_ref_[k] = drift;
             choose();
@@ -1729,6 +1797,7 @@ class PenaltySurface final : public weft::Contact {
       for (int32_t k = p.first; k < p.first + p.count; ++k) {
         node_candidates(pi, k, x, round_off, near);
         d_ref_[k] = 0.0;
+        left_out_ref_[k] = 0.0;
       }
     }
   }
@@ -1746,6 +1815,7 @@ class PenaltySurface final : public weft::Contact {
     {
       candidate_count_[k] = 0;
       excluded_[k] = std::numeric_limits<double>::infinity();
+      left_out_count_[k] = -1;
       const Slave& sl = slaves_[k];
       if (ss.node_alive && !ss.node_alive[sl.local]) return;
       const V3 xs = load(x, sl.node);
@@ -1829,6 +1899,18 @@ class PenaltySurface final : public weft::Contact {
       candidate_count_[k] = count;
       // Less the round-off of the keys compared.
       excluded_[k] = excluded - 2.0 * round_off;
+      // The segments left out (own_drift): every in-box segment not in the list.
+      int32_t* lo = left_out_.data() + static_cast<size_t>(k) * kLeftOut;
+      int32_t n_out = 0;
+      for (const NearBox& nb : near) {
+        if (std::find(cand, cand + count, nb.segment) != cand + count) continue;
+        if (n_out == kLeftOut) {
+          n_out = -1;
+          break;
+        }
+        lo[n_out++] = nb.segment;
+      }
+      left_out_count_[k] = n_out;
     }
   }
 
@@ -1954,6 +2036,45 @@ class PenaltySurface final : public weft::Contact {
     make_frame(x, surf_[side].segments + 4 * g, round_off, tmp);
     return tmp;
   }
+  // The drift of the keys a cut list left out, from the motion of that node and of those
+  // segments' nodes only (issue 9, cont24). The key of a pair (node k, segment g) is its
+  // distance less half_seg; a common translation changes no distance, and the distance from a
+  // point to a segment (the convex combinations of its nodes) changes by at most the point's
+  // displacement plus the largest of the nodes' (the same convex combination, moved), so in
+  // the frame of node k: since the search the key changed by at most max over the left-out
+  // segments' nodes j of |D_j - D_k| (D = x - x_at_search, disp_) + the change of half_seg
+  // (change_seg, added by the caller). The global bound (2 x the largest displacement of any
+  // node since the search) is this with the fastest node of the model for both: on the
+  // bench's decks the slug's, so every cut list was remade as if the slug were next to it.
+  // A list remade in force() at cycle R (list position x_k(R)): the change since R is at
+  // most max_j |(D_j - D_j(R)) - (D_k - D_k(R))| <= max_j |D_j - D_k| + max_j |D_j(R) -
+  // D_k(R)|, the second term kept at R (left_out_ref_, with the change of half_seg up to R).
+  // Plus round_off for the displacements'
+  // own round-off (each below eps |x|). Infinite (the global bound decides) for lists of an
+  // incremental search and those with more than kLeftOut left out. Where it keeps a list the
+  // global bound would remake, no left-out segment can have come within the bar, so the
+  // remade list would give the same choice (a strict order over the candidates, bench/README.md
+  // speed14): the results are the same, only fewer lists are remade.
+  static constexpr int32_t kLeftOut = 32;  // left-out segments kept per cut list (more: -1)
+  double own_drift(int32_t k, const weft::ContactSurface& m, double round_off) const {
+    const int32_t n = left_out_count_[k];
+    if (n < 0) return std::numeric_limits<double>::infinity();
+    const V3 dk = load(disp_.data(), slave_node_[k]);
+    double d2 = 0.0;
+    const int32_t* lo = left_out_.data() + static_cast<size_t>(k) * kLeftOut;
+    for (int32_t q = 0; q < n; ++q) {
+      const int32_t* sg = m.segments + 4 * lo[q];
+      for (int c = 0; c < 4; ++c) {
+        const V3 r = load(disp_.data(), sg[c]) - dk;
+        d2 = std::max(d2, dot(r, r));
+      }
+    }
+    return std::sqrt(d2) * (1.0 + 1e-9) + round_off + left_out_ref_[k];
+  }
+  std::vector<int32_t> left_out_;        // [slaves x kLeftOut] the segments a cut list left out
+  std::vector<int32_t> left_out_count_;  // [slaves] how many; -1: not held (see own_drift)
+  std::vector<double> left_out_ref_;     // [slaves] their nodes' displacement at a remake in force()
+  std::vector<double> disp_;             // [3 x node] x - x_at_search of the tracked nodes (force())
   // Each slave node's segment of the last cycle (-1: none): force() projects it first. An
   // order only, no result depends on it (not saved with the run state).
   std::vector<int32_t> last_best_;
@@ -2132,6 +2253,7 @@ class PenaltySurface final : public weft::Contact {
     bool contact = false, worked = false;
   };
   std::vector<SlaveOut> out_;  // [slaves]
+  std::vector<int32_t> slave_node_, slave_local_;  // [slaves] Slave::node, Slave::local
   int only_pass_ = -1;  // >= 0: force() runs this pass only (initial_moves)
   std::vector<double> thickness_at_search_[2];       // [segments] contact thickness per side
   std::vector<double> node_thickness_at_search_[2];  // [nodes]
