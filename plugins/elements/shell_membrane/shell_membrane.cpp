@@ -208,6 +208,11 @@ class ShellMembrane final : public weft::Element {
     // The scalar kernel on request: the reference the pack kernel is tested against.
     const char* sc = std::getenv("WEFT_MEMBRANE_SCALAR");
     packs_ = !(sc && sc[0] == '1');
+    // AVX2 where the CPU has it (one 256-bit instruction per 4-lane operation instead of two
+    // SSE2 ones); WEFT_MEMBRANE_SSE2=1 keeps the baseline instructions (the reference the AVX2
+    // path is tested against).
+    const char* s2 = std::getenv("WEFT_MEMBRANE_SSE2");
+    avx2_ = packs_ && !(s2 && s2[0] == '1') && cpu_has_avx2();
     weft::shell::section_thickness(c.section, t_section_);
     for (int i = 0; i < 3; ++i) a_vector_[i] = c.material.a_vector[i];
   }
@@ -279,8 +284,25 @@ class ShellMembrane final : public weft::Element {
   }
 
   Status internal_forces(ElementBlock& b) const override {
+#if defined(__x86_64__)
+    if (avx2_) return run_avx2(b);
+#endif
     return packs_ ? run<kPack>(b) : run<1>(b);
   }
+
+  /// The pack kernel compiled for AVX2, everything it calls inlined into it (flatten), so that
+  /// no inline function of the shared headers is emitted twice under one name with two
+  /// instruction sets. AVX2 without FMA (GCC's "avx2" target does not enable it, so nothing is
+  /// contracted): the same IEEE operations in the same order, correctly rounded division and
+  /// square root: every result keeps its bits (tests/plugin/test_shell_membrane.cpp runs both).
+#if defined(__x86_64__)
+  __attribute__((target("avx2"), flatten)) Status run_avx2(ElementBlock& b) const {
+    return run<kPack>(b);
+  }
+  static bool cpu_has_avx2() { return __builtin_cpu_supports("avx2"); }
+#else
+  static bool cpu_has_avx2() { return false; }
+#endif
 
   /// W = 1: the scalar kernel (WEFT_MEMBRANE_SCALAR=1); W = kPack: pass 1 (frames, strain
   /// increment, spin) and pass 3 of whole packs of live quadrilaterals in lane packs of W
@@ -661,6 +683,7 @@ class ShellMembrane final : public weft::Element {
   bool update_thickness_ = false;  // *CONTROL_SHELL ISTUPD 1 (3)
   bool spin_correct_ = true;  // isotropic: stress follows the material spin (see top)
   bool packs_ = true;         // pass 1 in lane packs (false: WEFT_MEMBRANE_SCALAR=1)
+  bool avx2_ = false;         // the packs in AVX2 (run_avx2)
   double t_section_[4] = {0, 0, 0, 0};
   double a_vector_[3] = {1, 0, 0};
 };
