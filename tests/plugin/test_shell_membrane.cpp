@@ -896,12 +896,16 @@ RandomMesh random_mesh(int n, uint32_t seed) {
   return m;
 }
 
-/// The same element group run by the scalar kernel (WEFT_MEMBRANE_SCALAR=1) and the packs.
+/// The same element group run by the scalar kernel (WEFT_MEMBRANE_SCALAR=1) and the packs
+/// (AVX2 where the CPU has it; sse2: the baseline instructions, WEFT_MEMBRANE_SSE2=1).
 std::unique_ptr<Group> make_group(bool scalar, std::shared_ptr<MembraneTestElastic> m,
-                                  const weft::ElementConfig& cfg, const RandomMesh& mesh) {
+                                  const weft::ElementConfig& cfg, const RandomMesh& mesh,
+                                  bool sse2 = false) {
   if (scalar) setenv("WEFT_MEMBRANE_SCALAR", "1", 1);
+  if (sse2) setenv("WEFT_MEMBRANE_SSE2", "1", 1);
   auto g = std::make_unique<Group>(m, cfg, mesh.nodes, mesh.conn);
   unsetenv("WEFT_MEMBRANE_SCALAR");
+  unsetenv("WEFT_MEMBRANE_SSE2");
   return g;
 }
 
@@ -929,8 +933,10 @@ TEST(ShellMembrane, pack_kernel_matches_the_scalar_kernel_bitwise) {
                                    {{"IHQ", var.ihq}});
       auto gs = make_group(true, m, cfg, mesh);
       auto gp = make_group(false, m, cfg, mesh);
+      auto g2 = make_group(false, m, cfg, mesh, true);  // the packs in SSE2
       ASSERT_EQ(gs->init(), weft::Status::ok);
       ASSERT_EQ(gp->init(), weft::Status::ok);
+      ASSERT_EQ(g2->init(), weft::Status::ok);
       // Eroded before the run: every thirteenth element, and one made to look inverted (a dead
       // element's geometry is not looked at).
       for (int e = 4; e < n; e += 13) gs->alive[e] = gp->alive[e] = 0;
@@ -939,6 +945,8 @@ TEST(ShellMembrane, pack_kernel_matches_the_scalar_kernel_bitwise) {
           gs->x[3 * mesh.conn[4 * 4 + a] + 1] = gs->x[3 * mesh.conn[4 * 4 + a] + 2] = 0.0;
         gp->x = gs->x;
       }
+      for (int e = 4; e < n; e += 13) g2->alive[e] = 0;
+      g2->x = gs->x;
       std::mt19937 rng(7u + static_cast<uint32_t>(n));
       std::uniform_real_distribution<double> u(-1.0, 1.0);
       const double dt = 2e-8;
@@ -946,10 +954,17 @@ TEST(ShellMembrane, pack_kernel_matches_the_scalar_kernel_bitwise) {
         const double step = c == 0 ? 0.0 : dt;  // first cycle dt = 0, as in the core
         for (size_t i = 0; i < gs->v.size(); ++i) gs->v[i] = 200.0 * u(rng);
         if (c == 12 && n > 2) gs->alive[1] = 0;  // eroded in the run
-        gp->v = gs->v;
-        gp->alive = gs->alive;
+        gp->v = g2->v = gs->v;
+        gp->alive = g2->alive = gs->alive;
         ASSERT_EQ(gs->cycle(step), weft::Status::ok);
         ASSERT_EQ(gp->cycle(step), weft::Status::ok);
+        ASSERT_EQ(g2->cycle(step), weft::Status::ok);
+        for (const Group* o : {gp.get(), g2.get()}) {
+          ASSERT_TRUE(same_bits(gs->force, o->force)) << "cycle " << c;
+          ASSERT_TRUE(same_bits(gs->stress, o->stress)) << "cycle " << c;
+          ASSERT_TRUE(same_bits(gs->sdt, o->sdt)) << "cycle " << c;
+          ASSERT_TRUE(same_bits(gs->ie, o->ie)) << "cycle " << c;
+        }
         ASSERT_TRUE(same_bits(gs->force, gp->force)) << "cycle " << c;
         ASSERT_TRUE(same_bits(gs->stress, gp->stress)) << "cycle " << c;
         ASSERT_TRUE(same_bits(gs->estate, gp->estate)) << "cycle " << c;
@@ -957,7 +972,7 @@ TEST(ShellMembrane, pack_kernel_matches_the_scalar_kernel_bitwise) {
         ASSERT_TRUE(same_bits(gs->ie, gp->ie)) << "cycle " << c;
         ASSERT_TRUE(same_bits(gs->he, gp->he)) << "cycle " << c;
         for (size_t i = 0; i < gs->x.size(); ++i) gs->x[i] += step * gs->v[i];
-        gp->x = gs->x;
+        gp->x = g2->x = gs->x;
       }
       // The run did something: stress, hourglass work and a spin-turned stress.
       EXPECT_GT(max_abs(gp->stress.data(), 6 * n), 0.0);
@@ -1014,7 +1029,8 @@ uint64_t fnv_mix(uint64_t h, const std::vector<double>& a) {
   return h;
 }
 
-uint64_t frozen_run_hash(int ihq, bool scalar, int32_t aopt = 0, int istupd = 0) {
+uint64_t frozen_run_hash(int ihq, bool scalar, int32_t aopt = 0, int istupd = 0,
+                         bool sse2 = false) {
   std::mt19937 rng(4242u);
   auto u = [&rng]() { return static_cast<double>(rng()) * 0x1p-31 - 1.0; };  // exact, [-1, 1)
   const double sq[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
@@ -1035,7 +1051,7 @@ uint64_t frozen_run_hash(int ihq, bool scalar, int32_t aopt = 0, int istupd = 0)
   auto m = yarn();
   m->aopt = aopt;
   const auto cfg = make_config(m->info(), {{"T1", kT}, {"ISTUPD", istupd}}, {{"IHQ", ihq}});
-  auto g = make_group(scalar, m, cfg, mesh);
+  auto g = make_group(scalar, m, cfg, mesh, sse2);
   if (g->init() != weft::Status::ok) return 0;
   g->alive[9] = 0;
   const double dt = 2e-8;
@@ -1057,6 +1073,9 @@ TEST(ShellMembrane, kernel_results_are_the_frozen_bits_of_the_separate_kernels) 
     EXPECT_EQ(frozen_run_hash(1, scalar), 0x3e2c901a97108d25ull);  // viscous hourglass
     EXPECT_EQ(frozen_run_hash(5, scalar), 0x525be4f4dbf419e7ull);  // stiffness hourglass
   }
+  // The packs in SSE2 (where the default packs run AVX2): the same bits.
+  EXPECT_EQ(frozen_run_hash(1, false, 0, 0, true), 0x3e2c901a97108d25ull);
+  EXPECT_EQ(frozen_run_hash(5, false, 0, 0, true), 0x525be4f4dbf419e7ull);
   // The hash sees a change in the last bit of any one output (so the test can fail).
   std::vector<double> a = {1.0, 2.0}, b = a;
   b[1] = std::nextafter(b[1], 3.0);
