@@ -34,6 +34,7 @@
 #include "time/applied_loads.h"
 #include "time/boundary_checks.h"
 #include "time/energy_check.h"
+#include "time/force_gather.h"
 #include "time/run_state.h"
 #include "time/wall_forces.h"
 #include "model/wall_ids.h"
@@ -126,8 +127,10 @@ struct Solver::Impl {
 
   std::vector<Group> groups;
   std::vector<double> elem_force;
-  // Force gather: for node i, elem_force indices (triplets start) in incidence[inc_ptr[i]..].
+  // Force gather: for node i, elem_force indices (triplets start) in incidence[inc_ptr[i]..]
+  // (incidence is emptied once the gather holds its copy; inc_ptr gives the counts).
   std::vector<int64_t> inc_ptr, incidence;
+  ForceGather gather;  // the same sums, nodes grouped by incidence count (time/force_gather.h)
 
   struct Kick {
     int64_t dof;
@@ -707,6 +710,9 @@ void Solver::Impl::init_elements(Diagnostics& d) {
   for (const auto& g : groups)
     for (int64_t i = 0; i < g.n * g.npe; ++i)
       incidence[fill[g.conn[i]]++] = static_cast<int64_t>(g.force_offset) + 3 * i;
+  gather.build(inc_ptr, incidence, nn);
+  // The gather holds the lists in its own order; nothing else reads them.
+  std::vector<int64_t>().swap(incidence);
 
   loads.add_mass(m);  // *ELEMENT_MASS, before massless nodes are held
   // Nodes with no element (free masses) need a mass to move; LS-DYNA refuses massless nodes
@@ -1045,31 +1051,8 @@ Status Solver::Impl::compute_forces(std::string& why) {
         }
       }
   // Gather per node in a fixed order (race-free, thread-count independent).
-#pragma omp parallel for schedule(static)
-  for (int64_t i = 0; i < nn; ++i) {
-    double fx = 0, fy = 0, fz = 0;
-    for (int64_t k = inc_ptr[i]; k < inc_ptr[i + 1]; ++k) {
-      const double* f = elem_force.data() + incidence[k];
-      fx += f[0];
-      fy += f[1];
-      fz += f[2];
-    }
-    f_int[3 * i] = fx;
-    f_int[3 * i + 1] = fy;
-    f_int[3 * i + 2] = fz;
-    if (has_rot) {
-      double mx = 0, my = 0, mz = 0;
-      for (int64_t k = inc_ptr[i]; k < inc_ptr[i + 1]; ++k) {
-        const double* mm = elem_moment.data() + incidence[k];
-        mx += mm[0];
-        my += mm[1];
-        mz += mm[2];
-      }
-      m_int[3 * i] = mx;
-      m_int[3 * i + 1] = my;
-      m_int[3 * i + 2] = mz;
-    }
-  }
+  gather.sum(elem_force.data(), f_int.data());
+  if (has_rot) gather.sum(elem_moment.data(), m_int.data());
   timing.assembly +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_assembly).count();
   return Status::ok;
@@ -1084,7 +1067,9 @@ double Solver::Impl::pick_dt(std::string& why) {
     for (int64_t e = 0; e < g.n; ++e) {
       if (!g.alive[e]) continue;
       // step_scale < 1 where the global check found the element steps above the critical step.
-      double de = g.stable_dt[e] * std::sqrt(g.mass_scale[e]) * step_scale;
+      // sqrt(1) = 1 exactly: the root only where mass was added (the same bits, no call).
+      const double ms = g.mass_scale[e];
+      double de = g.stable_dt[e] * (ms == 1.0 ? 1.0 : std::sqrt(ms)) * step_scale;
       if (dt_ms_target > 0.0 && tssfac * de < dt_ms_target && g.stable_dt[e] > 0.0) {
         // DT2MS < 0: add mass to this element so that TSSFAC*dt_e reaches the target
         // (dt scales with sqrt(mass)); the mass goes to its nodes in the lumped proportions.
@@ -1223,20 +1208,38 @@ void Solver::Impl::update_velocities(double dt_avg, bool want_ke) {
   const bool damped = damp[0] > 0.0 || damp[1] > 0.0 || damp[2] > 0.0;
   if (damped && v_damp.size() != v.size()) v_damp.assign(v.size(), 0.0);
   if (damped) v_damp = v;
+  if (!ties && !damped) {
+    // The common case without the per-dof tests of the general loop below: the same
+    // expressions (the "+ 0.0" of the absent tie force included, so a -0 sum turns +0 as
+    // there), a held dof set by a select.
 #pragma omp parallel for schedule(static)
-  for (int64_t i = 0; i < nn; ++i) {
-    const double mi = ties ? m[i] + tie_mass[i] : m[i];
-    const double inv_m = mi > 0.0 ? 1.0 / mi : 0.0;
-    for (int k = 0; k < 3; ++k) {
-      const int64_t j = 3 * i + k;
-      a[j] = (f_ext[j] + f_con[j] - f_int[j] + (ties ? f_tie[j] : 0.0)) * inv_m;
-      if (fixed[j]) {
-        v[j] = 0.0;
-      } else if (damped) {
-        const double h = 0.5 * damp[k] * dt_avg;
-        v[j] = ((1.0 - h) * v[j] + dt_avg * a[j]) / (1.0 + h);
-      } else {
-        v[j] = v[j] + dt_avg * a[j];
+    for (int64_t i = 0; i < nn; ++i) {
+      const double mi = m[i];
+      const double inv_m = mi > 0.0 ? 1.0 / mi : 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const int64_t j = 3 * i + k;
+        const double aj = (f_ext[j] + f_con[j] - f_int[j] + 0.0) * inv_m;
+        const double vj = v[j] + dt_avg * aj;
+        a[j] = aj;
+        v[j] = fixed[j] ? 0.0 : vj;
+      }
+    }
+  } else {
+#pragma omp parallel for schedule(static)
+    for (int64_t i = 0; i < nn; ++i) {
+      const double mi = ties ? m[i] + tie_mass[i] : m[i];
+      const double inv_m = mi > 0.0 ? 1.0 / mi : 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const int64_t j = 3 * i + k;
+        a[j] = (f_ext[j] + f_con[j] - f_int[j] + (ties ? f_tie[j] : 0.0)) * inv_m;
+        if (fixed[j]) {
+          v[j] = 0.0;
+        } else if (damped) {
+          const double h = 0.5 * damp[k] * dt_avg;
+          v[j] = ((1.0 - h) * v[j] + dt_avg * a[j]) / (1.0 + h);
+        } else {
+          v[j] = v[j] + dt_avg * a[j];
+        }
       }
     }
   }
@@ -2119,7 +2122,8 @@ void Solver::Impl::memory_use(double& per_node, double& per_element,
   for (const auto* vec : {&x0, &x, &v, &v_prev, &v_body, &v_damp, &a, &f_ext, &f_int, &m, &f_con,
                           &tie_mass, &f_tie, &good.x, &good.v})
     nodal += b(*vec);
-  nodal += b(node_ids) + b(fixed) + b(node_alive_elems) + b(inc_ptr) + b(incidence);
+  nodal += b(node_ids) + b(fixed) + b(node_alive_elems) + b(inc_ptr) + b(incidence) +
+           static_cast<double>(gather.bytes());
   nodal += static_cast<double>(node_of.size()) * (sizeof(int64_t) + sizeof(int32_t) + 2 * sizeof(void*));
   double elem = b(elem_force);
   int64_t ne = 0;
@@ -3089,16 +3093,13 @@ CriticalStep Solver::critical_step(const CriticalStepOptions& o) const {
       for (size_t j = 0; j < u.size(); ++j) d[j] = sg * s * u[j];
       forces(d, tau);
       auto& fn = w->fnode[pass];
-      fn.assign(3 * I.nn, 0.0);
-      for (int64_t i = 0; i < I.nn; ++i)
-        for (int64_t k = I.inc_ptr[i]; k < I.inc_ptr[i + 1]; ++k)
-          for (int c = 0; c < 3; ++c) fn[3 * i + c] += w->force[I.incidence[k] + c];
+      // Each node's sum from +0 in incidence order, as the cycle's gather (every entry set).
+      fn.resize(3 * I.nn);
+      I.gather.sum(w->force.data(), fn.data());
       if (I.has_rot) {
         auto& mn = w->mnode[pass];
-        mn.assign(3 * I.nn, 0.0);
-        for (int64_t i = 0; i < I.nn; ++i)
-          for (int64_t k = I.inc_ptr[i]; k < I.inc_ptr[i + 1]; ++k)
-            for (int c = 0; c < 3; ++c) mn[3 * i + c] += w->moment[I.incidence[k] + c];
+        mn.resize(3 * I.nn);
+        I.gather.sum(w->moment.data(), mn.data());
       }
       if (pass == 0 && share) {
         fe_plus = w->force;
