@@ -12,6 +12,7 @@
 // independent.
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace weft {
@@ -23,11 +24,18 @@ class ForceGather {
 
   /// From the incidence lists of nn nodes (node i: incidence[inc_ptr[i] .. inc_ptr[i + 1])).
   /// The lists are copied in the visiting order, so the sum reads them as one stream.
+  /// src_size: the length of the arrays sum() reads (the AVX2 loops read one double past a
+  /// triplet: a node with a triplet at the very end goes to the generic loop).
   void build(const std::vector<int64_t>& inc_ptr, const std::vector<int64_t>& incidence,
-             int64_t nn) {
+             int64_t nn, size_t src_size) {
+#if defined(__x86_64__)
+    avx2_ = __builtin_cpu_supports("avx2");
+#endif
     std::vector<int64_t> n_of(kMax + 2, 0);
     auto slot = [&](int64_t i) {
       const int64_t c = inc_ptr[i + 1] - inc_ptr[i];
+      for (int64_t k = inc_ptr[i]; k < inc_ptr[i + 1]; ++k)
+        if (static_cast<size_t>(incidence[k]) + 4 > src_size) return int64_t{kMax + 1};
       return c <= kMax ? c : kMax + 1;
     };
     for (int64_t i = 0; i < nn; ++i) n_of[slot(i)]++;
@@ -56,15 +64,22 @@ class ForceGather {
   void sum(const double* src, double* out) const {
 #pragma omp parallel
     {
-      group<0>(src, out);
-      group<1>(src, out);
-      group<2>(src, out);
-      group<3>(src, out);
-      group<4>(src, out);
-      group<5>(src, out);
-      group<6>(src, out);
-      group<7>(src, out);
-      group<8>(src, out);
+#if defined(__x86_64__)
+      if (avx2_) {
+        groups_avx2(src, out);
+      } else
+#endif
+      {
+        group<0>(src, out);
+        group<1>(src, out);
+        group<2>(src, out);
+        group<3>(src, out);
+        group<4>(src, out);
+        group<5>(src, out);
+        group<6>(src, out);
+        group<7>(src, out);
+        group<8>(src, out);
+      }
       static_assert(kMax == 8, "one group<C> per count up to kMax");
       const int64_t b = start_[kMax + 1], e = start_[kMax + 2];
       const int64_t* flat = flat_.data() + base_[kMax + 1];
@@ -112,6 +127,45 @@ class ForceGather {
       out[3 * i + 2] = fz;
     }
   }
+
+#if defined(__x86_64__)
+  /// The groups of counts 1 .. kMax with one 4-lane AVX2 addition per incidence (x, y, z and
+  /// a discarded fourth lane, the next triplet's x): the same additions per component, so
+  /// the same bits. flatten: group_v<C> is inlined here and compiled for AVX2 only here.
+  __attribute__((target("avx2"), flatten)) void groups_avx2(const double* src,
+                                                            double* out) const {
+    group<0>(src, out);
+    group_v<1>(src, out);
+    group_v<2>(src, out);
+    group_v<3>(src, out);
+    group_v<4>(src, out);
+    group_v<5>(src, out);
+    group_v<6>(src, out);
+    group_v<7>(src, out);
+    group_v<8>(src, out);
+  }
+  template <int C>
+  void group_v(const double* src, double* out) const {
+    typedef double V __attribute__((vector_size(32)));
+    const int64_t b = start_[C], e = start_[C + 1];
+    const int64_t* flat = flat_.data() + base_[C];
+#pragma omp for schedule(static) nowait
+    for (int64_t q = b; q < e; ++q) {
+      const int64_t i = order_[q];
+      const int64_t* k = flat + (q - b) * C;
+      V f = {0.0, 0.0, 0.0, 0.0};
+      for (int c = 0; c < C; ++c) {
+        V t;
+        std::memcpy(&t, src + k[c], sizeof t);
+        f += t;
+      }
+      out[3 * i] = f[0];
+      out[3 * i + 1] = f[1];
+      out[3 * i + 2] = f[2];
+    }
+  }
+  bool avx2_ = false;
+#endif
 
   std::vector<int32_t> order_;     // nodes by incidence count, ascending within a count
   std::vector<int64_t> start_;     // group c (count c, kMax + 1: more) is order_[start_[c] ..)

@@ -710,7 +710,7 @@ void Solver::Impl::init_elements(Diagnostics& d) {
   for (const auto& g : groups)
     for (int64_t i = 0; i < g.n * g.npe; ++i)
       incidence[fill[g.conn[i]]++] = static_cast<int64_t>(g.force_offset) + 3 * i;
-  gather.build(inc_ptr, incidence, nn);
+  gather.build(inc_ptr, incidence, nn, force_size);
   // The gather holds the lists in its own order; nothing else reads them.
   std::vector<int64_t>().swap(incidence);
 
