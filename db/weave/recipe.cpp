@@ -100,6 +100,12 @@ class Table {
     ck_.add(v, entry(key), "= \"" + s + "\": must be one of " + all);
     return -1;
   }
+  void boolean(const std::string& key, bool& out) {
+    const toml::value* v = find(key);
+    if (!v) return;
+    if (!v->is_boolean()) ck_.add(v, entry(key), "must be true or false");
+    else out = v->as_boolean();
+  }
   void text(const std::string& key, std::string& out) {
     const toml::value* v = find(key);
     if (!v) return;
@@ -272,6 +278,7 @@ Recipe parse_recipe(const std::string& toml_text, const std::string& name) {
              "must be below 1 (the lift must stretch the yarns)");
     t.number("tssfac", r.tssfac, 0.0, 1.0, true, "in (0, 1]");
     t.number("contact_damping", r.contact_damping, 0.0, 100.0, false, "in [0, 100] (% critical)");
+    t.boolean("accept_centre_line_zigzag", r.accept_centre_line_zigzag);
     t.unknown_keys();
   }
   if (r.nofail_ring >= r.yarns - 0.5) {

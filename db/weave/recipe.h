@@ -79,6 +79,10 @@ struct Recipe {
   double initial_undulation = 0.0;  // stress-free undulation / lift amplitude (0: straight yarns)
   double tssfac = 0.9;
   double contact_damping = 20.0;  // VDC [% critical] during the weave
+  // Write the layer even when its relaxed yarn centre lines zig-zag node to node (centre_line.h:
+  // the weave refuses such a layer otherwise). Off by default; a layer woven with it says so in
+  // its stored recipe (this key) and in its report ("centre_line": "accepted").
+  bool accept_centre_line_zigzag = false;
 
   std::string text;  // the recipe as given
 };

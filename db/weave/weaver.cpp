@@ -13,6 +13,7 @@
 // The closest-point rule of weft's penalty contact, so that the penetrations removed here are
 // the ones that contact finds (CMakeLists.txt: include path).
 #include "geometry.h"
+#include "centre_line.h"
 #include "io/keyword_reader.h"
 #include "model/input_error.h"
 #include "time/run_state.h"
@@ -742,6 +743,47 @@ WovenLayer weave(const std::string& recipe_toml, const std::string& recipe_name,
     crimp_sum[y.dir] += len / proj - 1.0;
     ++crimp_n[y.dir];
   }
+  // The relaxed centre lines must be smooth (centre_line.h): the KE/IE settle check does not see
+  // a node-to-node zig-zag frozen in by too little damping (crimp23), which the layer would keep
+  // as its stress-free shape. Judged on the geometry as written (after the penetration moves),
+  // and also reported for the relaxed one.
+  struct Worst {
+    CentreLineMeasure m;
+    const Yarn* y = nullptr;
+  };
+  auto worst_centre_line = [&](const std::vector<double>& x) {
+    Worst w;
+    for (const Yarn& y : P.yarns) {
+      std::vector<double> z(y.n_along);
+      for (int a = 0; a < y.n_along; ++a) z[a] = x[3 * (y.node0 + a * y.n_across() + y.centre_line) + 2];
+      const CentreLineMeasure m = measure_centre_line(z, p / r.elements_per_pitch, p, y.s0 == 0.0);
+      if (!w.y || m.ratio > w.m.ratio) w = {m, &y};
+    }
+    return w;
+  };
+  const Worst cl = worst_centre_line(P.geo.x), cl_relaxed = worst_centre_line(x_relaxed);
+  const double cl_s = cl.y ? cl.y->s0 + cl.m.node * p / r.elements_per_pitch : 0.0;
+  const double cl_lat = cl.y ? cl.y->k * p : 0.0;
+  if (cl.m.ratio > 1.0 && !r.accept_centre_line_zigzag) {
+    const bool warp = cl.y->dir == 0;
+    char buf[1600];
+    std::snprintf(
+        buf, sizeof buf,
+        "%s: the relaxed yarn centre lines zig-zag node to node: yarn %s at %s = %.4g mm (%s = %.4g mm), "
+        "|z[a-1] - 2 z[a] + z[a+1]| = %.3g um where the yarn's own smooth shape allows %.3g um (%.3g x the "
+        "second difference of a cosine through the yarn's heights, amplitude %.3g um, at %d elements per "
+        "pitch), %.2f times the allowed. The layer is not written: it would keep the zig-zag as its "
+        "stress-free shape and report false crimp (%.3g %% warp, %.3g %% weft). Raise [relax] damping "
+        "(this weave: %s %.3g 1/s; the automatic one of this patch is %.3g; for the 10 x 10 quarter patch "
+        "of 1 mm pitch three times its automatic 2.6e6, 7.8e6, gave clean cosines), or set [relax] "
+        "accept_centre_line_zigzag = true to write it anyway",
+        recipe_name.c_str(), cl.y->name.c_str(), warp ? "x" : "y", 1e3 * cl_s, warp ? "y" : "x", 1e3 * cl_lat,
+        1e6 * cl.m.second_difference, 1e6 * cl.m.allowed, kCentreLineFactor, 1e6 * cl.m.amplitude,
+        r.elements_per_pitch, cl.m.ratio, 100.0 * (crimp_n[0] ? crimp_sum[0] / crimp_n[0] : 0.0),
+        100.0 * (crimp_n[1] ? crimp_sum[1] / crimp_n[1] : 0.0),
+        r.damping > 0 ? "[relax] damping =" : "the automatic damping", damping, 2.0 * omega1);
+    throw std::runtime_error(buf);
+  }
   double ztop = -INFINITY, zbot = INFINITY;
   for (int i = 0; i < nn; ++i) {
     ztop = std::max(ztop, P.geo.x[3 * i + 2] + 0.5 * P.geo.node_thick[i]);
@@ -976,6 +1018,14 @@ WovenLayer weave(const std::string& recipe_toml, const std::string& recipe_name,
       {"patch_nodes", nn},
       {"patch_elements", nq},
       {"patch_half_size", P.L},
+      {"centre_line", {{"ratio", cl.m.ratio},
+                       {"yarn", cl.y ? cl.y->name : ""},
+                       {"position", cl_s},
+                       {"second_difference", cl.m.second_difference},
+                       {"allowed", cl.m.allowed},
+                       {"factor", kCentreLineFactor},
+                       {"ratio_relaxed", cl_relaxed.m.ratio},
+                       {"accepted", cl.m.ratio > 1.0 ? "accepted ([relax] accept_centre_line_zigzag)" : "passed"}}},
       {"weaver_version", kWeaverVersion},
       {"ssthk", r.ssthk}};
   out.meta = {{"name", r.name.empty() ? recipe_name : r.name},
