@@ -559,18 +559,34 @@ WovenLayer weave(const std::string& recipe_toml, const std::string& recipe_name,
       // judged settled, as it was before this check; that run goes on to max_time.
       if (!at_end && !(need > 3.0 * (t_max - now) && m > 1.5 * r.tolerance)) return {};
       const double dhg = e.hourglass - hg_at[k - 3], dsl = sl_at[k - 3] - e.sliding;
+      // Still settling: the window minimum falls by a fifth or more per window (the 3 x 3 strip at
+      // initial_undulation 0.4 / 0.5 ended its automatic max_time at 1.2-1.4e-4 falling 33-42 % per
+      // window and settled at max_time 4e-5, crimp23; the stalls above sit on a floor). Such a
+      // run is told how much longer it needs, not that more max_time will not settle it.
+      const bool settling = rate <= 0.8;
+      char rate_text[120];
+      if (rate < 1.0)
+        std::snprintf(rate_text, sizeof rate_text, "falling by %.3g %% per %.3g s", 100.0 * (1.0 - rate), window);
+      else
+        std::snprintf(rate_text, sizeof rate_text, "not decaying");
       char buf[900];
       std::snprintf(buf, sizeof buf,
-                    "%s: the %s run does not settle: kinetic/internal energy stays at %.3g (above [relax] "
+                    "%s: the %s run does not settle: kinetic/internal energy %s %.3g (above [relax] "
                     "tolerance = %.3g) from t = %.3g s to %.3g s, %s; meanwhile the hourglass energy grew "
                     "by %.3g J and the yarn contact's energy fell by %.3g J (internal %.3g J). ",
-                    recipe_name.c_str(), what.c_str(), m, r.tolerance, t_at[k - 3], now,
-                    rate < 1.0 ? ("falling by " + std::to_string(100.0 * (1.0 - rate)) + " % per " +
-                                  std::to_string(window) + " s").c_str()
-                               : "not decaying",
-                    dhg, dsl, e.internal);
+                    recipe_name.c_str(), what.c_str(), settling ? "is still at" : "stays at", m, r.tolerance,
+                    t_at[k - 3], now, rate_text, dhg, dsl, e.internal);
       std::string msg = buf;
-      if (dhg > 0.0 && dsl > 0.0)
+      if (settling) {
+        char more[600];
+        std::snprintf(more, sizeof more,
+                      "It is still settling: at that rate it reaches the tolerance about %.3g s later (t about "
+                      "%.3g s), after the run's end at %.3g s (%s): raise [relax] max_time to about %.2g s, "
+                      "or [relax] damping",
+                      need, now + need, t_max, r.max_time > 0 ? "[relax] max_time" : "the automatic max_time",
+                      now + 2.0 * need);
+        msg += more;
+      } else if (dhg > 0.0 && dsl > 0.0)
         msg += "The contact keeps a vibration of the crossings up through the yarn strips' hourglass "
                "modes; more [relax] max_time will not settle it. [weave] elements_per_pitch = " +
                std::to_string(r.elements_per_pitch) +

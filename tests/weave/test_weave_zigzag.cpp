@@ -5,7 +5,7 @@
 // damping, 7.8e6, the yarns are clean cosines (crimp 0.67 %, the 10 x 10 layer's and the 3 x 3
 // strip's). The first is refused by weft-layers and leaves no row in the library; the second is
 // stored; the explicit [relax] accept_centre_line_zigzag writes the first and says so.
-// 2-5 s a weave on the shared 2 cores; 3 weaves, 7.8 s.
+// About 2-5 s a weave on an idle core; the file weaves 5 times (9.5 s on the shared 2 cores).
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
@@ -119,3 +119,36 @@ TEST(WeaveZigzag, accepted_only_by_the_named_recipe_option) {
   }
 }
 
+// crimp23: "the strip's stall message came while the run was still settling". The 4 x 4 patch at
+// u 0.4 and damping 2.6e6 ends its automatic max_time (2.37e-5 s) at KE/IE 1.1e-4, falling 29 % per
+// window: the error says it is still settling and how much max_time it needs, not that more will
+// not settle it; with the max_time it names the relaxation settles (and the centre-line check
+// then refuses the zig-zag). About 2 s a weave.
+TEST(WeaveZigzag, a_run_still_settling_at_max_time_is_told_the_max_time_it_needs) {
+  weft::weave::WeaveOptions o;
+  o.registry = weft::load_registry({WEFT_PLUGIN_BUILD_DIR});
+  const std::string base = "[weave]\nyarns = 4\n[membrane]\nextent = 0.02\n[relax]\ninitial_undulation = 0.4\ndamping = 2.6e6\n";
+  std::string msg;
+  try {
+    weft::weave::weave(base, "settling.toml", o);
+  } catch (const std::runtime_error& e) {
+    msg = e.what();
+  }
+  ASSERT_NE(msg.find("settling.toml: the weaving run did not relax"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("It is still settling"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("will not settle"), std::string::npos) << msg;
+  const std::string key = "raise [relax] max_time to about ";
+  const size_t at = msg.find(key);
+  ASSERT_NE(at, std::string::npos) << msg;
+  const double max_time = std::stod(msg.substr(at + key.size()));
+  EXPECT_GT(max_time, 2.37e-5);
+  EXPECT_LT(max_time, 1e-4);
+  msg.clear();
+  try {
+    weft::weave::weave(base + "max_time = " + std::to_string(max_time) + "\n", "settling.toml", o);
+  } catch (const std::runtime_error& e) {
+    msg = e.what();
+  }
+  EXPECT_EQ(msg.find("did not relax"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("zig-zag node to node"), std::string::npos) << msg;
+}

@@ -11,7 +11,8 @@ target_include_directories(test_weave_rest PRIVATE ${PROJECT_SOURCE_DIR}/tests/v
 # The relaxed centre-line smoothness measure on hand-made centre lines (no weave), instant.
 weft_add_test(NAME test_weave_centre_line LABEL weave SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_weave_centre_line.cpp LIBS weft-weave)
 # A real 6 x 6 weave that zig-zags (u 0.4 at damping 2.6e6) is refused by weft-layers with no
-# library row, stored at 7.8e6, written only with the named recipe option: 3 weaves, 7.8 s.
+# library row, stored at 7.8e6, written only with the named recipe option; a 4 x 4 run still
+# settling at max_time is told the max_time it needs: 5 weaves, 9.5 s in all.
 weft_add_test(NAME test_weave_zigzag LABEL weave SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_weave_zigzag.cpp
               LIBS weft-weave SQLite::SQLite3)
 add_dependencies(test_weave_zigzag weft-layers)
