@@ -13,6 +13,7 @@
 // The closest-point rule of weft's penalty contact, so that the penetrations removed here are
 // the ones that contact finds (CMakeLists.txt: include path).
 #include "geometry.h"
+#include "centre_line.h"
 #include "io/keyword_reader.h"
 #include "model/input_error.h"
 #include "time/run_state.h"
@@ -558,18 +559,34 @@ WovenLayer weave(const std::string& recipe_toml, const std::string& recipe_name,
       // judged settled, as it was before this check; that run goes on to max_time.
       if (!at_end && !(need > 3.0 * (t_max - now) && m > 1.5 * r.tolerance)) return {};
       const double dhg = e.hourglass - hg_at[k - 3], dsl = sl_at[k - 3] - e.sliding;
+      // Still settling: the window minimum falls by a fifth or more per window (the 3 x 3 strip at
+      // initial_undulation 0.4 / 0.5 ended its automatic max_time at 1.2-1.4e-4 falling 33-42 % per
+      // window and settled at max_time 4e-5, crimp23; the stalls above sit on a floor). Such a
+      // run is told how much longer it needs, not that more max_time will not settle it.
+      const bool settling = rate <= 0.8;
+      char rate_text[120];
+      if (rate < 1.0)
+        std::snprintf(rate_text, sizeof rate_text, "falling by %.3g %% per %.3g s", 100.0 * (1.0 - rate), window);
+      else
+        std::snprintf(rate_text, sizeof rate_text, "not decaying");
       char buf[900];
       std::snprintf(buf, sizeof buf,
-                    "%s: the %s run does not settle: kinetic/internal energy stays at %.3g (above [relax] "
+                    "%s: the %s run does not settle: kinetic/internal energy %s %.3g (above [relax] "
                     "tolerance = %.3g) from t = %.3g s to %.3g s, %s; meanwhile the hourglass energy grew "
                     "by %.3g J and the yarn contact's energy fell by %.3g J (internal %.3g J). ",
-                    recipe_name.c_str(), what.c_str(), m, r.tolerance, t_at[k - 3], now,
-                    rate < 1.0 ? ("falling by " + std::to_string(100.0 * (1.0 - rate)) + " % per " +
-                                  std::to_string(window) + " s").c_str()
-                               : "not decaying",
-                    dhg, dsl, e.internal);
+                    recipe_name.c_str(), what.c_str(), settling ? "is still at" : "stays at", m, r.tolerance,
+                    t_at[k - 3], now, rate_text, dhg, dsl, e.internal);
       std::string msg = buf;
-      if (dhg > 0.0 && dsl > 0.0)
+      if (settling) {
+        char more[600];
+        std::snprintf(more, sizeof more,
+                      "It is still settling: at that rate it reaches the tolerance about %.3g s later (t about "
+                      "%.3g s), after the run's end at %.3g s (%s): raise [relax] max_time to about %.2g s, "
+                      "or [relax] damping",
+                      need, now + need, t_max, r.max_time > 0 ? "[relax] max_time" : "the automatic max_time",
+                      now + 2.0 * need);
+        msg += more;
+      } else if (dhg > 0.0 && dsl > 0.0)
         msg += "The contact keeps a vibration of the crossings up through the yarn strips' hourglass "
                "modes; more [relax] max_time will not settle it. [weave] elements_per_pitch = " +
                std::to_string(r.elements_per_pitch) +
@@ -741,6 +758,47 @@ WovenLayer weave(const std::string& recipe_toml, const std::string& recipe_name,
     const double proj = std::fabs(last[y.dir] - first[y.dir]);
     crimp_sum[y.dir] += len / proj - 1.0;
     ++crimp_n[y.dir];
+  }
+  // The relaxed centre lines must be smooth (centre_line.h): the KE/IE settle check does not see
+  // a node-to-node zig-zag frozen in by too little damping (crimp23), which the layer would keep
+  // as its stress-free shape. Judged on the geometry as written (after the penetration moves),
+  // and also reported for the relaxed one.
+  struct Worst {
+    CentreLineMeasure m;
+    const Yarn* y = nullptr;
+  };
+  auto worst_centre_line = [&](const std::vector<double>& x) {
+    Worst w;
+    for (const Yarn& y : P.yarns) {
+      std::vector<double> z(y.n_along);
+      for (int a = 0; a < y.n_along; ++a) z[a] = x[3 * (y.node0 + a * y.n_across() + y.centre_line) + 2];
+      const CentreLineMeasure m = measure_centre_line(z, p / r.elements_per_pitch, p, y.s0 == 0.0);
+      if (!w.y || m.ratio > w.m.ratio) w = {m, &y};
+    }
+    return w;
+  };
+  const Worst cl = worst_centre_line(P.geo.x), cl_relaxed = worst_centre_line(x_relaxed);
+  const double cl_s = cl.y ? cl.y->s0 + cl.m.node * p / r.elements_per_pitch : 0.0;
+  const double cl_lat = cl.y ? cl.y->k * p : 0.0;
+  if (cl.m.ratio > 1.0 && !r.accept_centre_line_zigzag) {
+    const bool warp = cl.y->dir == 0;
+    char buf[1600];
+    std::snprintf(
+        buf, sizeof buf,
+        "%s: the relaxed yarn centre lines zig-zag node to node: yarn %s at %s = %.4g mm (%s = %.4g mm), "
+        "|z[a-1] - 2 z[a] + z[a+1]| = %.3g um where the yarn's own smooth shape allows %.3g um (%.3g x the "
+        "second difference of a cosine through the yarn's heights, amplitude %.3g um, at %d elements per "
+        "pitch), %.2f times the allowed. The layer is not written: it would keep the zig-zag as its "
+        "stress-free shape and report false crimp (%.3g %% warp, %.3g %% weft). Raise [relax] damping "
+        "(this weave: %s %.3g 1/s; the automatic one of this patch is %.3g; for the 10 x 10 quarter patch "
+        "of 1 mm pitch three times its automatic 2.6e6, 7.8e6, gave clean cosines), or set [relax] "
+        "accept_centre_line_zigzag = true to write it anyway",
+        recipe_name.c_str(), cl.y->name.c_str(), warp ? "x" : "y", 1e3 * cl_s, warp ? "y" : "x", 1e3 * cl_lat,
+        1e6 * cl.m.second_difference, 1e6 * cl.m.allowed, kCentreLineFactor, 1e6 * cl.m.amplitude,
+        r.elements_per_pitch, cl.m.ratio, 100.0 * (crimp_n[0] ? crimp_sum[0] / crimp_n[0] : 0.0),
+        100.0 * (crimp_n[1] ? crimp_sum[1] / crimp_n[1] : 0.0),
+        r.damping > 0 ? "[relax] damping =" : "the automatic damping", damping, 2.0 * omega1);
+    throw std::runtime_error(buf);
   }
   double ztop = -INFINITY, zbot = INFINITY;
   for (int i = 0; i < nn; ++i) {
@@ -976,6 +1034,14 @@ WovenLayer weave(const std::string& recipe_toml, const std::string& recipe_name,
       {"patch_nodes", nn},
       {"patch_elements", nq},
       {"patch_half_size", P.L},
+      {"centre_line", {{"ratio", cl.m.ratio},
+                       {"yarn", cl.y ? cl.y->name : ""},
+                       {"position", cl_s},
+                       {"second_difference", cl.m.second_difference},
+                       {"allowed", cl.m.allowed},
+                       {"factor", kCentreLineFactor},
+                       {"ratio_relaxed", cl_relaxed.m.ratio},
+                       {"accepted", cl.m.ratio > 1.0 ? "accepted ([relax] accept_centre_line_zigzag)" : "passed"}}},
       {"weaver_version", kWeaverVersion},
       {"ssthk", r.ssthk}};
   out.meta = {{"name", r.name.empty() ? recipe_name : r.name},
