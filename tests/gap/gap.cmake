@@ -1,6 +1,6 @@
 # weft-gap: campaign reading, extractors, run cache and resumption, diagnosis on the analytic
 # stand-in (all fast; the solver runs use tiny decks).
-foreach(t campaign extract crater cache failure convergence diagnose screening stepwise selftest selftest_draw report design profile ties)
+foreach(t campaign extract extract_fabric crater cache failure convergence diagnose screening stepwise selftest selftest_draw report design profile ties)
   weft_add_test(NAME test_gap_${t} LABEL gap SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_gap_${t}.cpp
                 LIBS weft-gap-lib)
 endforeach()

@@ -1,9 +1,10 @@
 # weft-gap: campaign, extractors, run cache, diagnosis (library, tested) and its command line.
 find_package(nlohmann_json REQUIRED)
-add_library(weft-gap-lib STATIC campaign.cpp extract.cpp extract_crater.cpp cache.cpp convergence.cpp failure.cpp jobs.cpp runner.cpp mpi_runner.cpp
+add_library(weft-gap-lib STATIC campaign.cpp extract.cpp extract_crater.cpp extract_fabric.cpp cache.cpp convergence.cpp failure.cpp jobs.cpp runner.cpp mpi_runner.cpp
             model_analytic.cpp diagnose.cpp report.cpp svg.cpp selftest.cpp)
 target_include_directories(weft-gap-lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_C_INCLUDE_DIRS})
-target_link_libraries(weft-gap-lib PUBLIC weft-core nlohmann_json::nlohmann_json SQLite::SQLite3
+# weft-post-lib: the fabric extractors read broken yarns with weft-post's own functions.
+target_link_libraries(weft-gap-lib PUBLIC weft-core weft-post-lib nlohmann_json::nlohmann_json SQLite::SQLite3
                       ${HDF5_C_LIBRARIES} ${CMAKE_DL_LIBS})
 # MPI is optional: with it, `mpirun -n N weft-gap run` spreads a campaign's runs over N ranks;
 # without it weft-gap still builds and refuses to run as one of several ranks.

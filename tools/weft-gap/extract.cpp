@@ -1,5 +1,6 @@
 #include "extract.h"
 #include "extract_crater.h"
+#include "extract_fabric.h"
 #include "../post/h5_states.h"
 
 #include <hdf5.h>
@@ -243,7 +244,9 @@ const std::vector<std::string>& extractor_names() {
   static const std::vector<std::string> n = {
       "taylor_final_length", "taylor_foot_diameter", "taylor_width_at_height", "glstat_final",
       "glstat_max",          "glstat_min",           "nodout_final",           "nodout_max",
-      "nodout_min",          "time_when",            "lead_crater",            "lead_remains"};
+      "nodout_min",          "time_when",            "lead_crater",            "lead_remains",
+      "fabric_broken_yarns", "fabric_first_break_time", "fabric_perforation_time", "perforated",
+      "projectile_residual_velocity", "fabric_deflection_at"};
   return n;
 }
 
@@ -263,6 +266,7 @@ void check_observable(const ObservableDef& o, std::vector<std::string>& errors) 
     if (!o.text.count(k)) errors.push_back(entry + ": " + o.extractor + " needs " + k + " (a string)");
   };
   if (is_crater_extractor(o.extractor)) return check_crater_observable(o, errors);  // extract_crater.cpp
+  if (is_fabric_extractor(o.extractor)) return check_fabric_observable(o, errors);  // extract_fabric.cpp
   std::vector<std::string> allowed;
   if (o.extractor == "taylor_width_at_height") {
     if (o.number.count("height") == o.number.count("height_fraction"))
@@ -304,6 +308,7 @@ std::string extractor_key(const ObservableDef& o) {
 Value extract(const ObservableDef& o, const std::string& dir) {
   if (starts_with(o.extractor, "taylor_")) return taylor(o, dir);
   if (is_crater_extractor(o.extractor)) return extract_crater(o, dir);
+  if (is_fabric_extractor(o.extractor)) return extract_fabric(o, dir);
   Value v;
   std::vector<double> t, y;
   const std::string file = o.extractor == "time_when" ? o.text.at("file")

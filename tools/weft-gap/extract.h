@@ -1,7 +1,7 @@
 #pragma once
 // Named extractors: one observable from one weft run's output folder (glstat.csv, nodout.csv,
-// d3plot.h5), each with a numerical uncertainty of the extraction itself (sampling, spread over
-// the mesh's symmetry, late-time oscillation). Values are SI.
+// matsum.csv, erosion.csv, d3plot.h5), each with a numerical uncertainty of the extraction
+// itself (sampling, spread over the mesh's symmetry, late-time oscillation). Values are SI.
 #include <string>
 #include <vector>
 
@@ -24,6 +24,9 @@ struct Value {
 //   nodout_final / nodout_max / nodout_min               node, column
 //   time_when                  file (glstat|nodout), column, value, [node]: first crossing time
 //   lead_crater / lead_remains dimension (Table 1 name) and options: extract_crater.h
+//   fabric_broken_yarns, fabric_first_break_time, fabric_perforation_time, perforated,
+//   projectile_residual_velocity, fabric_deflection_at (time): a bullet into a woven layer,
+//                              options layer, bullet_part: extract_fabric.h
 const std::vector<std::string>& extractor_names();
 // Checks an observable's extractor and options (errors name the observable).
 void check_observable(const ObservableDef& o, std::vector<std::string>& errors);

@@ -1,0 +1,249 @@
+#include "extract_fabric.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "../post/broken_yarns.h"
+#include "../post/h5_read.h"
+
+namespace weft::gap {
+
+namespace {
+
+using nlohmann::json;
+namespace post = weft::post;
+
+const std::vector<std::string> kNames = {"fabric_broken_yarns",     "fabric_first_break_time",
+                                         "fabric_perforation_time", "perforated",
+                                         "projectile_residual_velocity", "fabric_deflection_at"};
+
+// A CSV of numbers; errors name the file (and the column when asked for one it lacks).
+struct Csv {
+  std::string path;
+  std::vector<std::string> cols;
+  std::vector<std::vector<double>> rows;
+  int col(const std::string& n) const {
+    for (size_t i = 0; i < cols.size(); ++i)
+      if (cols[i] == n) return static_cast<int>(i);
+    throw std::runtime_error(path + " has no column '" + n + "'");
+  }
+};
+
+Csv read_csv(const std::string& path) {
+  Csv t;
+  t.path = path;
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(path + " is empty");
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) t.cols.push_back(c);
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) r.push_back(std::strtod(c.c_str(), nullptr));
+    if (r.size() == t.cols.size()) t.rows.push_back(std::move(r));
+  }
+  return t;
+}
+
+std::string layer_path(const ObservableDef& o, const std::string& dir) {
+  const std::string p = o.text.count("layer") ? o.text.at("layer") : "../layer.json";
+  return std::filesystem::path(p).is_absolute() ? p : dir + "/" + p;
+}
+
+json read_layer(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open the layer metadata " + path);
+  json j;
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": not JSON (" + e.what() + ")");
+  }
+  if (!j.contains("parts") || !j.contains("yarns"))
+    throw std::runtime_error(path + ": no \"parts\" or no \"yarns\" (weft-layers show --json)");
+  return j;
+}
+
+int64_t bullet_part(const ObservableDef& o) {
+  return o.number.count("bullet_part") ? static_cast<int64_t>(o.number.at("bullet_part")) : 10;
+}
+
+// What the yarn observables share: yarn names, yarn parts, the breaks (weft-post's reading).
+struct Breaks {
+  std::unordered_map<int64_t, std::string> yarn_of;
+  std::set<int64_t> yarn_parts;
+  std::vector<post::YarnBreak> breaks;
+  size_t events = 0;
+};
+
+Breaks read_breaks(const ObservableDef& o, const std::string& dir, const post::H5& h) {
+  Breaks b;
+  const json layer = read_layer(layer_path(o, dir));
+  for (const auto& p : layer["parts"]) {
+    const std::string role = p.value("role", "");
+    if (role == "yarn" || role == "yarn_nofail") b.yarn_parts.insert(p.at("id").get<int64_t>());
+  }
+  if (b.yarn_parts.empty()) throw std::runtime_error(layer_path(o, dir) + ": no part with role yarn");
+  b.yarn_of = post::yarn_map(layer);
+  const auto events = post::read_erosion_csv(dir + "/erosion.csv");
+  b.events = events.size();
+  // Stations from the initial geometry, as weft-post single-layer finds them: per yarn element
+  // its centroid (x, y) and its extent along the yarn (x for Wp, y for Wf).
+  const auto x0 = h.read<double>("/mesh/x0", H5T_NATIVE_DOUBLE);
+  const auto conn = h.read<int32_t>("/mesh/shell/connectivity", H5T_NATIVE_INT32);
+  const auto id = h.read<int64_t>("/mesh/shell/element_ids", H5T_NATIVE_INT64);
+  std::unordered_map<int64_t, std::array<double, 3>> geo;
+  for (size_t e = 0; e < id.size(); ++e) {
+    auto y = b.yarn_of.find(id[e]);
+    if (y == b.yarn_of.end()) continue;
+    const int ax = y->second.size() > 1 && y->second[1] == 'f' ? 1 : 0;
+    double c[2] = {0, 0}, lo = 1e300, hi = -1e300;
+    for (int k = 0; k < 4; ++k) {
+      const double* p = &x0[3 * static_cast<size_t>(conn[4 * e + k])];
+      c[0] += 0.25 * p[0];
+      c[1] += 0.25 * p[1];
+      lo = std::min(lo, p[ax]);
+      hi = std::max(hi, p[ax]);
+    }
+    geo[id[e]] = {c[0], c[1], hi - lo};
+  }
+  b.breaks = post::yarn_breaks(events, b.yarn_of, post::stations_from_geometry(b.yarn_of, geo));
+  return b;
+}
+
+// One solver step at time t: glstat's time_step in the row nearest t.
+double step_at(const std::string& dir, double t) {
+  const Csv g = read_csv(dir + "/glstat.csv");
+  const int ct = g.col("time"), cdt = g.col("time_step");
+  if (g.rows.empty()) throw std::runtime_error(g.path + " has no rows");
+  size_t k = 0;
+  for (size_t i = 1; i < g.rows.size(); ++i)
+    if (std::abs(g.rows[i][ct] - t) < std::abs(g.rows[k][ct] - t)) k = i;
+  return g.rows[k][cdt];
+}
+
+Value residual_velocity(const ObservableDef& o, const std::string& dir) {
+  const Csv m = read_csv(dir + "/matsum.csv");
+  const int ct = m.col("time"), cp = m.col("part_id"), cke = m.col("kinetic_energy"), cpz = m.col("z_momentum");
+  const int64_t bp = bullet_part(o);
+  std::vector<double> t, pz, ke;
+  for (const auto& r : m.rows)
+    if (static_cast<int64_t>(r[cp]) == bp) t.push_back(r[ct]), pz.push_back(r[cpz]), ke.push_back(r[cke]);
+  if (t.size() < 2)
+    throw std::runtime_error(m.path + ": fewer than 2 rows of the bullet part " + std::to_string(bp));
+  if (!(ke[0] > 0)) throw std::runtime_error(m.path + ": the bullet part " + std::to_string(bp) +
+                                             " has no initial kinetic energy");
+  const double mass = pz[0] * pz[0] / (2 * ke[0]);
+  const double t0 = t.back() - 0.1 * (t.back() - t.front());
+  double lo = -pz.back() / mass, hi = lo;
+  for (size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t0 || i + 2 >= t.size()) lo = std::min(lo, -pz[i] / mass), hi = std::max(hi, -pz[i] / mass);
+  return Value{-pz.back() / mass, 0.5 * (hi - lo), {}};
+}
+
+// Per state: the fabric's deflection, and whether the bullet is through the intact fabric.
+Value from_states(const ObservableDef& o, const std::string& dir, const post::H5& h, const Breaks& b) {
+  const auto st = h.states();
+  if (st.empty()) throw std::runtime_error(h.path + ": no states");
+  const auto conn = h.read<int32_t>("/mesh/shell/connectivity", H5T_NATIVE_INT32);
+  const auto part = h.read<int64_t>("/mesh/shell/part_ids", H5T_NATIVE_INT64);
+  const auto id = h.read<int64_t>("/mesh/shell/element_ids", H5T_NATIVE_INT64);
+  const bool want_through = o.extractor == "perforated";
+  std::vector<int32_t> bullet_nodes;
+  if (want_through) {
+    if (!h.has("/mesh/solid/part_ids")) throw std::runtime_error(h.path + ": no solid elements (the bullet)");
+    const auto c = h.read<int32_t>("/mesh/solid/connectivity", H5T_NATIVE_INT32);
+    const auto p = h.read<int64_t>("/mesh/solid/part_ids", H5T_NATIVE_INT64);
+    for (size_t e = 0; e < p.size(); ++e)
+      if (p[e] == bullet_part(o))
+        for (int k = 0; k < 8; ++k) bullet_nodes.push_back(c[8 * e + k]);
+    if (bullet_nodes.empty())
+      throw std::runtime_error(h.path + ": no solid element of the bullet part " + std::to_string(bullet_part(o)));
+  }
+  std::map<std::string, double> broke_at;
+  for (const auto& k : b.breaks) broke_at[k.yarn] = k.t;
+  std::vector<double> tz, zz;
+  for (const auto& [t, g] : st) {
+    const auto alive = h.read<uint8_t>(g + "/shell/alive", H5T_NATIVE_UINT8);
+    const auto x = h.read<double>(g + "/coordinates", H5T_NATIVE_DOUBLE);
+    const auto u = h.read<double>(g + "/displacement", H5T_NATIVE_DOUBLE);
+    double z = 0, z_intact = std::numeric_limits<double>::infinity();
+    for (size_t e = 0; e < part.size(); ++e) {
+      if (!alive[e] || !b.yarn_parts.count(part[e])) continue;
+      for (int k = 0; k < 4; ++k) z = std::max(z, -u[3 * static_cast<size_t>(conn[4 * e + k]) + 2]);
+      auto y = b.yarn_of.find(id[e]);
+      const bool intact = y == b.yarn_of.end() || !broke_at.count(y->second) || broke_at.at(y->second) > t;
+      if (intact)
+        for (int k = 0; k < 4; ++k) z_intact = std::min(z_intact, x[3 * static_cast<size_t>(conn[4 * e + k]) + 2]);
+    }
+    if (want_through) {
+      double z_top = -std::numeric_limits<double>::infinity();
+      for (int32_t n : bullet_nodes) z_top = std::max(z_top, x[3 * static_cast<size_t>(n) + 2]);
+      if (z_top < z_intact) return Value{1, 0, {}};
+    }
+    tz.push_back(t);
+    zz.push_back(z);
+  }
+  if (want_through) return Value{0, 0, {}};
+  const double at = o.number.at("time");
+  if (at < tz.front() || at > tz.back()) {
+    std::ostringstream s;
+    s << h.path << ": time " << at << " s is outside the states (" << tz.front() << " to " << tz.back() << " s)";
+    throw std::runtime_error(s.str());
+  }
+  size_t k = static_cast<size_t>(std::lower_bound(tz.begin(), tz.end(), at) - tz.begin());
+  if (k == 0 || tz[k] == at) return Value{zz[k], 0, {}};  // on a state: no interpolation
+  const double w = (at - tz[k - 1]) / (tz[k] - tz[k - 1]);
+  return Value{zz[k - 1] + w * (zz[k] - zz[k - 1]), 0.5 * std::abs(zz[k] - zz[k - 1]), {}};
+}
+
+}  // namespace
+
+bool is_fabric_extractor(const std::string& e) {
+  return std::find(kNames.begin(), kNames.end(), e) != kNames.end();
+}
+
+const std::vector<std::string>& fabric_extractor_names() { return kNames; }
+
+void check_fabric_observable(const ObservableDef& o, std::vector<std::string>& errors) {
+  const std::string entry = "observable '" + o.name + "'";
+  const bool at = o.extractor == "fabric_deflection_at";
+  if (at && !o.number.count("time")) errors.push_back(entry + ": fabric_deflection_at needs time (a number, s)");
+  for (const auto& [k, v] : o.number)
+    if (k != "bullet_part" && !(at && k == "time"))
+      errors.push_back(entry + ": option '" + k + "' is not one of " + o.extractor + "'s");
+  for (const auto& [k, v] : o.text)
+    if (k != "layer") errors.push_back(entry + ": option '" + k + "' is not one of " + o.extractor + "'s");
+}
+
+Value extract_fabric(const ObservableDef& o, const std::string& dir) {
+  try {
+    if (o.extractor == "projectile_residual_velocity") return residual_velocity(o, dir);
+    const post::H5 h(dir + "/d3plot.h5");
+    const Breaks b = read_breaks(o, dir, h);
+    if (o.extractor == "fabric_broken_yarns") return Value{static_cast<double>(b.breaks.size()), 0, {}};
+    if (o.extractor == "fabric_first_break_time" || o.extractor == "fabric_perforation_time") {
+      if (b.breaks.empty())
+        return Value{0, 0, dir + "/erosion.csv: no yarn broke (" + std::to_string(b.events) + " erosion events)"};
+      const double t = o.extractor == "fabric_first_break_time" ? b.breaks.front().t : b.breaks.back().t;
+      return Value{t, step_at(dir, t), {}};
+    }
+    return from_states(o, dir, h, b);
+  } catch (const std::exception& e) {
+    return Value{0, 0, e.what()};
+  }
+}
+
+}  // namespace weft::gap
