@@ -248,4 +248,43 @@ std::string sequence_string(const std::vector<YarnBreak>& breaks, double window)
   return s;
 }
 
+std::unordered_map<int64_t, std::array<double, 3>> yarn_element_geometry(
+    const std::unordered_map<int64_t, std::string>& yarn_of, const std::vector<double>& x0,
+    const std::vector<int32_t>& conn, const std::vector<int64_t>& ids) {
+  std::unordered_map<int64_t, std::array<double, 3>> geo;
+  for (size_t e = 0; e < ids.size(); ++e) {
+    auto y = yarn_of.find(ids[e]);
+    if (y == yarn_of.end()) continue;
+    const int ax = y->second.size() > 1 && y->second[1] == 'f' ? 1 : 0;
+    double c[2] = {0, 0}, lo = 1e300, hi = -1e300;
+    for (int k = 0; k < 4; ++k) {
+      const double* p = &x0[3 * static_cast<size_t>(conn[4 * e + k])];
+      c[0] += 0.25 * p[0];
+      c[1] += 0.25 * p[1];
+      lo = std::min(lo, p[ax]);
+      hi = std::max(hi, p[ax]);
+    }
+    geo[ids[e]] = {c[0], c[1], hi - lo};
+  }
+  return geo;
+}
+
+FabricState fabric_state(double t, const std::vector<uint8_t>& alive, const std::vector<double>& x,
+                         const std::vector<double>& u, const std::vector<int32_t>& conn,
+                         const std::vector<int64_t>& part, const std::vector<int64_t>& ids,
+                         const std::set<int64_t>& yarn_parts,
+                         const std::unordered_map<int64_t, std::string>& yarn_of,
+                         const std::map<std::string, double>& broke_at) {
+  FabricState s;
+  for (size_t e = 0; e < part.size(); ++e) {
+    if (!alive[e] || !yarn_parts.count(part[e])) continue;
+    for (int k = 0; k < 4; ++k) s.deflection = std::max(s.deflection, -u[3 * static_cast<size_t>(conn[4 * e + k]) + 2]);
+    auto y = yarn_of.find(ids[e]);
+    auto b = y == yarn_of.end() ? broke_at.end() : broke_at.find(y->second);
+    if (b == broke_at.end() || b->second > t)
+      for (int k = 0; k < 4; ++k) s.z_intact = std::min(s.z_intact, x[3 * static_cast<size_t>(conn[4 * e + k]) + 2]);
+  }
+  return s;
+}
+
 }  // namespace weft::post

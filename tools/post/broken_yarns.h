@@ -18,7 +18,9 @@
 //   - the count is the number of distinct yarns broken (a yarn broken again later counts once).
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <map>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -73,6 +75,28 @@ std::map<std::string, int64_t> damaged_yarns(const std::vector<ErosionEvent>& ev
 // the yarn. A yarn name of another form is an error (its direction is not known).
 StationMap stations_from_geometry(const std::unordered_map<int64_t, std::string>& yarn_of,
                                   const std::unordered_map<int64_t, std::array<double, 3>>& centroid_and_length);
+
+// The input of stations_from_geometry from d3plot.h5's mesh: for every yarn element its
+// centroid (x, y) and its extent along the yarn (x for Wp, y for Wf) in the initial coordinates
+// x0 (3 per node); conn: 4 nodes per shell, ids: the shells' element ids.
+std::unordered_map<int64_t, std::array<double, 3>> yarn_element_geometry(
+    const std::unordered_map<int64_t, std::string>& yarn_of, const std::vector<double>& x0,
+    const std::vector<int32_t>& conn, const std::vector<int64_t>& ids);
+
+// One output state of the fabric at time t (shell arrays of d3plot.h5: alive, part, ids, conn;
+// node arrays x and u, 3 per node): deflection is the largest -u_z over the nodes of live yarn
+// elements; z_intact the lowest z over the nodes of live yarn elements whose yarn has not
+// broken by t (broke_at: yarn -> break time), so a bullet is through once its top is below it.
+struct FabricState {
+  double deflection = 0.0;
+  double z_intact = std::numeric_limits<double>::infinity();
+};
+FabricState fabric_state(double t, const std::vector<uint8_t>& alive, const std::vector<double>& x,
+                         const std::vector<double>& u, const std::vector<int32_t>& conn,
+                         const std::vector<int64_t>& part, const std::vector<int64_t>& ids,
+                         const std::set<int64_t>& yarn_parts,
+                         const std::unordered_map<int64_t, std::string>& yarn_of,
+                         const std::map<std::string, double>& broke_at);
 
 // Groups of simultaneous breaks (see above), each group sorted for printing.
 std::vector<std::vector<YarnBreak>> group_breaks(const std::vector<YarnBreak>& breaks, double window);

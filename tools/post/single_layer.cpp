@@ -161,21 +161,7 @@ json summarize_single_layer(const SingleLayerOptions& o) {
   const auto sh_conn = h.read<int32_t>("/mesh/shell/connectivity", H5T_NATIVE_INT32);
   const auto sh_part = h.read<int64_t>("/mesh/shell/part_ids", H5T_NATIVE_INT64);
   const auto sh_id = h.read<int64_t>("/mesh/shell/element_ids", H5T_NATIVE_INT64);
-  std::unordered_map<int64_t, std::array<double, 3>> geo;
-  for (size_t e = 0; e < sh_id.size(); ++e) {
-    auto y = yarn_of.find(sh_id[e]);
-    if (y == yarn_of.end()) continue;
-    const int ax = y->second.size() > 1 && y->second[1] == 'f' ? 1 : 0;
-    double c[2] = {0, 0}, lo = 1e300, hi = -1e300;
-    for (int k = 0; k < 4; ++k) {
-      const double* p = &x0[3 * static_cast<size_t>(sh_conn[4 * e + k])];
-      c[0] += 0.25 * p[0];
-      c[1] += 0.25 * p[1];
-      lo = std::min(lo, p[ax]);
-      hi = std::max(hi, p[ax]);
-    }
-    geo[sh_id[e]] = {c[0], c[1], hi - lo};
-  }
+  const auto geo = yarn_element_geometry(yarn_of, x0, sh_conn, sh_id);
   const StationMap stations = stations_from_geometry(yarn_of, geo);
   const auto breaks = yarn_breaks(events, yarn_of, stations);
   const auto damaged = damaged_yarns(events, yarn_of, stations);
@@ -312,15 +298,7 @@ json summarize_single_layer(const SingleLayerOptions& o) {
     const auto u = h.read<double>(g + "/displacement", H5T_NATIVE_DOUBLE);
     const auto x = h.read<double>(g + "/coordinates", H5T_NATIVE_DOUBLE);
     const auto alive = h.read<uint8_t>(g + "/shell/alive", H5T_NATIVE_UINT8);
-    double z = 0.0, z_intact = std::numeric_limits<double>::infinity();
-    for (size_t e = 0; e < sh_part.size(); ++e) {
-      if (!alive[e] || !yarn_parts.count(sh_part[e])) continue;
-      for (int k = 0; k < 4; ++k) z = std::max(z, -u[3 * static_cast<size_t>(sh_conn[4 * e + k]) + 2]);
-      auto y = yarn_of.find(sh_id[e]);
-      const bool intact = y == yarn_of.end() || !broke_at.count(y->second) || broke_at[y->second] > t;
-      if (intact)
-        for (int k = 0; k < 4; ++k) z_intact = std::min(z_intact, x[3 * static_cast<size_t>(sh_conn[4 * e + k]) + 2]);
-    }
+    const auto [z, z_intact] = fabric_state(t, alive, x, u, sh_conn, sh_part, sh_id, yarn_parts, yarn_of, broke_at);
     double z_top = -std::numeric_limits<double>::infinity();
     for (int32_t n : bullet_nodes) z_top = std::max(z_top, x[3 * static_cast<size_t>(n) + 2]);
     if (!std::isfinite(t_through) && z_top < z_intact) t_through = t;

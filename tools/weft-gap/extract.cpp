@@ -1,4 +1,6 @@
 #include "extract.h"
+
+#include "csv_table.h"
 #include "extract_crater.h"
 #include "extract_fabric.h"
 #include "../post/h5_states.h"
@@ -15,36 +17,16 @@ namespace weft::gap {
 
 namespace {
 
-struct Table {
-  std::vector<std::string> cols;
-  std::vector<std::vector<double>> rows;
-  int col(const std::string& n) const {
-    for (size_t i = 0; i < cols.size(); ++i)
-      if (cols[i] == n) return static_cast<int>(i);
-    return -1;
-  }
-};
+using Table = CsvTable;
 
 bool read_csv(const std::string& path, Table& t, std::string& err) {
-  std::ifstream in(path);
-  if (!in) {
-    err = "cannot open " + path;
+  try {
+    t = read_csv_table(path);
+    return true;
+  } catch (const std::exception& e) {
+    err = e.what();
     return false;
   }
-  std::string line;
-  if (!std::getline(in, line)) {
-    err = path + " is empty";
-    return false;
-  }
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) t.cols.push_back(c);
-  while (std::getline(in, line)) {
-    std::vector<double> r;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) r.push_back(std::strtod(c.c_str(), nullptr));
-    if (r.size() == t.cols.size()) t.rows.push_back(std::move(r));
-  }
-  return true;
 }
 
 // One time series (t, y) from glstat (whole table) or nodout (rows of one node).

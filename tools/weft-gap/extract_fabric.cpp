@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../post/broken_yarns.h"
+#include "csv_table.h"
 #include "../post/h5_read.h"
 
 namespace weft::gap {
@@ -26,36 +27,6 @@ namespace post = weft::post;
 const std::vector<std::string> kNames = {"fabric_broken_yarns",     "fabric_first_break_time",
                                          "fabric_perforation_time", "perforated",
                                          "projectile_residual_velocity", "fabric_deflection_at"};
-
-// A CSV of numbers; errors name the file (and the column when asked for one it lacks).
-struct Csv {
-  std::string path;
-  std::vector<std::string> cols;
-  std::vector<std::vector<double>> rows;
-  int col(const std::string& n) const {
-    for (size_t i = 0; i < cols.size(); ++i)
-      if (cols[i] == n) return static_cast<int>(i);
-    throw std::runtime_error(path + " has no column '" + n + "'");
-  }
-};
-
-Csv read_csv(const std::string& path) {
-  Csv t;
-  t.path = path;
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error(path + " is empty");
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) t.cols.push_back(c);
-  while (std::getline(in, line)) {
-    std::vector<double> r;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) r.push_back(std::strtod(c.c_str(), nullptr));
-    if (r.size() == t.cols.size()) t.rows.push_back(std::move(r));
-  }
-  return t;
-}
 
 std::string layer_path(const ObservableDef& o, const std::string& dir) {
   const std::string p = o.text.count("layer") ? o.text.at("layer") : "../layer.json";
@@ -99,34 +70,19 @@ Breaks read_breaks(const ObservableDef& o, const std::string& dir, const post::H
   b.yarn_of = post::yarn_map(layer);
   const auto events = post::read_erosion_csv(dir + "/erosion.csv");
   b.events = events.size();
-  // Stations from the initial geometry, as weft-post single-layer finds them: per yarn element
-  // its centroid (x, y) and its extent along the yarn (x for Wp, y for Wf).
+  // Stations from the initial geometry, as weft-post single-layer finds them.
   const auto x0 = h.read<double>("/mesh/x0", H5T_NATIVE_DOUBLE);
   const auto conn = h.read<int32_t>("/mesh/shell/connectivity", H5T_NATIVE_INT32);
   const auto id = h.read<int64_t>("/mesh/shell/element_ids", H5T_NATIVE_INT64);
-  std::unordered_map<int64_t, std::array<double, 3>> geo;
-  for (size_t e = 0; e < id.size(); ++e) {
-    auto y = b.yarn_of.find(id[e]);
-    if (y == b.yarn_of.end()) continue;
-    const int ax = y->second.size() > 1 && y->second[1] == 'f' ? 1 : 0;
-    double c[2] = {0, 0}, lo = 1e300, hi = -1e300;
-    for (int k = 0; k < 4; ++k) {
-      const double* p = &x0[3 * static_cast<size_t>(conn[4 * e + k])];
-      c[0] += 0.25 * p[0];
-      c[1] += 0.25 * p[1];
-      lo = std::min(lo, p[ax]);
-      hi = std::max(hi, p[ax]);
-    }
-    geo[id[e]] = {c[0], c[1], hi - lo};
-  }
+  const auto geo = post::yarn_element_geometry(b.yarn_of, x0, conn, id);
   b.breaks = post::yarn_breaks(events, b.yarn_of, post::stations_from_geometry(b.yarn_of, geo));
   return b;
 }
 
 // One solver step at time t: glstat's time_step in the row nearest t.
 double step_at(const std::string& dir, double t) {
-  const Csv g = read_csv(dir + "/glstat.csv");
-  const int ct = g.col("time"), cdt = g.col("time_step");
+  const CsvTable g = read_csv_table(dir + "/glstat.csv");
+  const int ct = g.need("time"), cdt = g.need("time_step");
   if (g.rows.empty()) throw std::runtime_error(g.path + " has no rows");
   size_t k = 0;
   for (size_t i = 1; i < g.rows.size(); ++i)
@@ -135,8 +91,8 @@ double step_at(const std::string& dir, double t) {
 }
 
 Value residual_velocity(const ObservableDef& o, const std::string& dir) {
-  const Csv m = read_csv(dir + "/matsum.csv");
-  const int ct = m.col("time"), cp = m.col("part_id"), cke = m.col("kinetic_energy"), cpz = m.col("z_momentum");
+  const CsvTable m = read_csv_table(dir + "/matsum.csv");
+  const int ct = m.need("time"), cp = m.need("part_id"), cke = m.need("kinetic_energy"), cpz = m.need("z_momentum");
   const int64_t bp = bullet_part(o);
   std::vector<double> t, pz, ke;
   for (const auto& r : m.rows)
@@ -179,15 +135,7 @@ Value from_states(const ObservableDef& o, const std::string& dir, const post::H5
     const auto alive = h.read<uint8_t>(g + "/shell/alive", H5T_NATIVE_UINT8);
     const auto x = h.read<double>(g + "/coordinates", H5T_NATIVE_DOUBLE);
     const auto u = h.read<double>(g + "/displacement", H5T_NATIVE_DOUBLE);
-    double z = 0, z_intact = std::numeric_limits<double>::infinity();
-    for (size_t e = 0; e < part.size(); ++e) {
-      if (!alive[e] || !b.yarn_parts.count(part[e])) continue;
-      for (int k = 0; k < 4; ++k) z = std::max(z, -u[3 * static_cast<size_t>(conn[4 * e + k]) + 2]);
-      auto y = b.yarn_of.find(id[e]);
-      const bool intact = y == b.yarn_of.end() || !broke_at.count(y->second) || broke_at.at(y->second) > t;
-      if (intact)
-        for (int k = 0; k < 4; ++k) z_intact = std::min(z_intact, x[3 * static_cast<size_t>(conn[4 * e + k]) + 2]);
-    }
+    const auto [z, z_intact] = post::fabric_state(t, alive, x, u, conn, part, id, b.yarn_parts, b.yarn_of, broke_at);
     if (want_through) {
       double z_top = -std::numeric_limits<double>::infinity();
       for (int32_t n : bullet_nodes) z_top = std::max(z_top, x[3 * static_cast<size_t>(n) + 2]);
