@@ -86,16 +86,7 @@ class ForceGather {
 #pragma omp for schedule(static) nowait
       for (int64_t q = b; q < e; ++q) {
         const int64_t i = order_[q];
-        double fx = 0, fy = 0, fz = 0;
-        for (int64_t k = tail_ptr_[q - b]; k < tail_ptr_[q - b + 1]; ++k) {
-          const double* f = src + flat[k];
-          fx += f[0];
-          fy += f[1];
-          fz += f[2];
-        }
-        out[3 * i] = fx;
-        out[3 * i + 1] = fy;
-        out[3 * i + 2] = fz;
+        sum_node(src, flat + tail_ptr_[q - b], tail_ptr_[q - b + 1] - tail_ptr_[q - b], out + 3 * i);
       }
     }
   }
@@ -114,18 +105,23 @@ class ForceGather {
 #pragma omp for schedule(static) nowait
     for (int64_t q = b; q < e; ++q) {
       const int64_t i = order_[q];
-      const int64_t* k = flat + (q - b) * C;
-      double fx = 0, fy = 0, fz = 0;
-      for (int c = 0; c < C; ++c) {
-        const double* f = src + k[c];
-        fx += f[0];
-        fy += f[1];
-        fz += f[2];
-      }
-      out[3 * i] = fx;
-      out[3 * i + 1] = fy;
-      out[3 * i + 2] = fz;
+      sum_node(src, flat + (q - b) * C, C, out + 3 * i);
     }
+  }
+
+  /// One node's sum over its n incidences k[0 .. n), from +0 in that order (n is the constant
+  /// C in group<C>, where the inlined loop unrolls; the count of each node in the last group).
+  static inline void sum_node(const double* src, const int64_t* k, int64_t n, double* o) {
+    double fx = 0, fy = 0, fz = 0;
+    for (int64_t c = 0; c < n; ++c) {
+      const double* f = src + k[c];
+      fx += f[0];
+      fy += f[1];
+      fz += f[2];
+    }
+    o[0] = fx;
+    o[1] = fy;
+    o[2] = fz;
   }
 
 #if defined(__x86_64__)
