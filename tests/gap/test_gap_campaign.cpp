@@ -152,3 +152,21 @@ TEST(GapCampaign, DesignStepIsOneOverAnInteger) {
     }
   }
 }
+
+// The fabric extractors' layer_json is a file of the campaign: made absolute relative to the
+// campaign file's folder when the campaign is read (a self-test moves run_dir, so a path relative
+// to the run folder would point elsewhere).
+TEST(GapCampaign, LayerJsonIsRelativeToTheCampaignFile) {
+  Dir d;
+  fs::create_directories(d.p / "sub");
+  std::string text = kGood;
+  const std::string obs = "extractor = \"taylor_final_length\"\n";
+  text.replace(text.find(obs), obs.size(), "extractor = \"fabric_broken_yarns\"\nlayer_json = \"../meta/layer.json\"\n");
+  d.write("sub/c.toml", text);
+  d.write("sub/m.csv", "case,observable,value,u,unit\na,len,1,0.1,mm\n");
+  const Campaign c = load_campaign((d.p / "sub" / "c.toml").string());
+  ASSERT_EQ(c.observables.size(), 1u);
+  const std::string got = c.observables[0].text.at("layer_json");
+  EXPECT_TRUE(fs::path(got).is_absolute()) << got;
+  EXPECT_EQ(fs::path(got), fs::absolute(d.p / "meta" / "layer.json").lexically_normal());
+}

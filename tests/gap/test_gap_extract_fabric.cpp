@@ -180,7 +180,7 @@ TEST(GapExtractFabric, Registered) {
     const auto& all = extractor_names();
     EXPECT_NE(std::find(all.begin(), all.end(), n), all.end()) << n;
   }
-  EXPECT_EQ(fabric_extractor_names().size(), 6u);
+  EXPECT_EQ(fabric_extractor_names().size(), 8u);
 }
 
 TEST(GapExtractFabric, KnownAnswers) {
@@ -305,4 +305,112 @@ TEST(GapExtractFabric, OptionsChecked) {
   d.text["column"] = "x";
   check_observable(d, errors);
   EXPECT_EQ(errors.size(), 2u);
+}
+
+// zi / zp: fabric_deflection_at at = first_break / last_break reads the deflection at ti / tp.
+// ti = 2 us is on a state (Wf0's strip 1 mm down, u 0); tp = 5 us lies halfway between the 4 us
+// state (3 mm) and the 6 us one (20 mm, Wp0's dragged strip counts): 11.5 mm, u half the change
+// 8.5 mm. A reading at the wrong break (or at a fixed time) gives another number.
+TEST(GapExtractFabric, DeflectionAtTheBreaks) {
+  Out o;
+  write_all(o);
+  ObservableDef d = obs("fabric_deflection_at");
+  d.text["at"] = "first_break";
+  std::vector<std::string> errors;
+  check_observable(d, errors);
+  EXPECT_TRUE(errors.empty()) << (errors.empty() ? "" : errors[0]);
+  Value v = extract(d, o.run.string());
+  ASSERT_TRUE(v.ok()) << v.error;
+  EXPECT_NEAR(v.value, 1 * mm, 1e-12);
+  EXPECT_EQ(v.u, 0);
+  d.text["at"] = "last_break";
+  v = extract(d, o.run.string());
+  ASSERT_TRUE(v.ok()) << v.error;
+  EXPECT_NEAR(v.value, 11.5 * mm, 1e-12);
+  EXPECT_NEAR(v.u, 8.5 * mm, 1e-12);
+  // the same as a fixed time at the break
+  const Value at5 = run(o, "fabric_deflection_at", 5 * us);
+  EXPECT_NEAR(at5.value, v.value, 1e-15);
+  // no yarn broke: no ti to read it at, an error naming why
+  write_erosion(o.run / "erosion.csv", /*cuts=*/false);
+  v = extract(d, o.run.string());
+  EXPECT_FALSE(v.ok());
+  EXPECT_NE(v.error.find("no yarn broke"), std::string::npos) << v.error;
+}
+
+// layer_json: the layer file as given (the campaign reader makes it absolute, relative to the
+// campaign file), whatever folder the run is in.
+TEST(GapExtractFabric, LayerJsonOption) {
+  Out o;
+  write_all(o);
+  fs::rename(o.dir / "layer.json", o.dir / "meta.json");
+  ObservableDef d = obs("fabric_broken_yarns");
+  d.text["layer_json"] = (o.dir / "meta.json").string();
+  EXPECT_EQ(extract(d, o.run.string()).value, 2);
+  d.text["layer_json"] = (o.dir / "none.json").string();
+  EXPECT_NE(extract(d, o.run.string()).error.find("none.json"), std::string::npos);
+}
+
+TEST(GapExtractFabric, AtAndLayerOptionsChecked) {
+  auto errors_of = [](const ObservableDef& d) {
+    std::vector<std::string> e;
+    check_observable(d, e);
+    return e;
+  };
+  ObservableDef d = obs("fabric_deflection_at");
+  d.text["at"] = "first_break";
+  d.number["time"] = 1e-6;  // both: which one?
+  auto e = errors_of(d);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_NE(e[0].find("one of them"), std::string::npos) << e[0];
+  d.number.clear();
+  d.text["at"] = "middle";
+  e = errors_of(d);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_NE(e[0].find("\"middle\""), std::string::npos) << e[0];
+  d = obs("fabric_broken_yarns");
+  d.text["at"] = "first_break";  // only fabric_deflection_at reads it
+  EXPECT_EQ(errors_of(d).size(), 1u);
+  d.text.clear();
+  d.text["layer"] = "../layer.json";
+  d.text["layer_json"] = "layer.json";
+  e = errors_of(d);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_NE(e[0].find("give one"), std::string::npos) << e[0];
+}
+
+// The sequence one yarn at a time: Wp0 cut at 2 us, Wf0 at 5 us ("Wp0 -> Wf0"), Wp1 only damaged.
+TEST(GapExtractFabric, NamedYarnTimesAndPlaces) {
+  Out o;
+  write_all(o);
+  auto named = [&o](const std::string& ex, const std::string& yarn, double window = -1) {
+    ObservableDef d = obs(ex);
+    d.text["yarn"] = yarn;
+    if (window > 0) d.number["window"] = window;
+    std::vector<std::string> errors;
+    check_observable(d, errors);
+    EXPECT_TRUE(errors.empty()) << (errors.empty() ? "" : errors[0]);
+    return extract(d, o.run.string());
+  };
+  Value v = named("fabric_yarn_break_time", "Wf0");
+  ASSERT_TRUE(v.ok()) << v.error;
+  EXPECT_NEAR(v.value, 5 * us, 1e-15);
+  EXPECT_NEAR(v.u, 6e-9, 1e-18);  // glstat row at 5 us
+  v = named("fabric_yarn_break_time", "Wp0");
+  EXPECT_NEAR(v.value, 2 * us, 1e-15);
+  v = named("fabric_yarn_break_time", "Wp1");  // damage, not a break
+  EXPECT_FALSE(v.ok());
+  EXPECT_NE(v.error.find("did not break"), std::string::npos) << v.error;
+  EXPECT_EQ(named("fabric_yarn_break_group", "Wp0").value, 1);
+  EXPECT_EQ(named("fabric_yarn_break_group", "Wf0").value, 2);
+  EXPECT_EQ(named("fabric_yarn_break_group", "Wp1").value, 0);
+  // a window of 4 us makes the two breaks simultaneous ("Wp0, Wf0")
+  EXPECT_EQ(named("fabric_yarn_break_group", "Wf0", 4 * us).value, 1);
+  v = named("fabric_yarn_break_group", "Wp7");  // not in the layer: an error, not "not broken"
+  EXPECT_FALSE(v.ok());
+  EXPECT_NE(v.error.find("no yarn 'Wp7'"), std::string::npos) << v.error;
+  std::vector<std::string> errors;
+  check_observable(obs("fabric_yarn_break_time"), errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("needs yarn"), std::string::npos) << errors[0];
 }

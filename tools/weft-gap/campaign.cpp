@@ -370,6 +370,9 @@ Campaign parse_campaign(const std::string& text, const std::string& file, const 
         else ck.add(v, entry, "option '" + k + "' must be a number or a string");
       }
       if (c.observable_index(o.name) >= 0) ck.add(t, entry, "defined twice");
+      // The fabric extractors' layer_json is a file of the campaign, like the deck and the data.
+      if (auto it = o.text.find("layer_json"); it != o.text.end())
+        it->second = fs::absolute(resolve(dir, it->second)).lexically_normal().string();
       check_observable(o, ck.errors);
       c.observables.push_back(o);
     }

@@ -228,7 +228,8 @@ const std::vector<std::string>& extractor_names() {
       "glstat_max",          "glstat_min",           "nodout_final",           "nodout_max",
       "nodout_min",          "time_when",            "lead_crater",            "lead_remains",
       "fabric_broken_yarns", "fabric_first_break_time", "fabric_perforation_time", "perforated",
-      "projectile_residual_velocity", "fabric_deflection_at"};
+      "projectile_residual_velocity", "fabric_deflection_at", "fabric_yarn_break_time",
+      "fabric_yarn_break_group"};
   return n;
 }
 

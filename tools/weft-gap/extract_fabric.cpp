@@ -26,9 +26,14 @@ namespace post = weft::post;
 
 const std::vector<std::string> kNames = {"fabric_broken_yarns",     "fabric_first_break_time",
                                          "fabric_perforation_time", "perforated",
-                                         "projectile_residual_velocity", "fabric_deflection_at"};
+                                         "projectile_residual_velocity", "fabric_deflection_at",
+                                         "fabric_yarn_break_time",  "fabric_yarn_break_group"};
 
 std::string layer_path(const ObservableDef& o, const std::string& dir) {
+  // layer_json: relative to the campaign file, made absolute when the campaign is read (one layer
+  // for every run folder, wherever run_dir puts them: a self-test moves run_dir, and a path
+  // relative to the run folder would then point elsewhere).
+  if (o.text.count("layer_json")) return o.text.at("layer_json");
   const std::string p = o.text.count("layer") ? o.text.at("layer") : "../layer.json";
   return std::filesystem::path(p).is_absolute() ? p : dir + "/" + p;
 }
@@ -77,6 +82,30 @@ Breaks read_breaks(const ObservableDef& o, const std::string& dir, const post::H
   const auto geo = post::yarn_element_geometry(b.yarn_of, x0, conn, id);
   b.breaks = post::yarn_breaks(events, b.yarn_of, post::stations_from_geometry(b.yarn_of, geo));
   return b;
+}
+
+double step_at(const std::string& dir, double t);
+
+// The broken-yarn sequence, one yarn at a time (the sequence is text; its yarns' places in it are
+// numbers a gap map can weigh): the named yarn's break time, or the 1-based place of its group in
+// the sequence (weft-post's grouping: simultaneous within `window`, default 0.5 us), 0 when it
+// did not break. A name the layer does not have is an error (a typo would read as "not broken").
+Value named_yarn(const ObservableDef& o, const std::string& dir, const Breaks& b) {
+  const std::string& name = o.text.at("yarn");
+  bool known = false;
+  for (const auto& [e, y] : b.yarn_of) known |= y == name;
+  if (!known) throw std::runtime_error(layer_path(o, dir) + ": no yarn '" + name + "'");
+  if (o.extractor == "fabric_yarn_break_time") {
+    for (const auto& k : b.breaks)
+      if (k.yarn == name) return Value{k.t, step_at(dir, k.t), {}};
+    return Value{0, 0, dir + "/erosion.csv: yarn " + name + " did not break"};
+  }
+  const double window = o.number.count("window") ? o.number.at("window") : 0.5e-6;
+  const auto groups = post::group_breaks(b.breaks, window);
+  for (size_t g = 0; g < groups.size(); ++g)
+    for (const auto& k : groups[g])
+      if (k.yarn == name) return Value{static_cast<double>(g + 1), 0, {}};
+  return Value{0, 0, {}};
 }
 
 // One solver step at time t: glstat's time_step in the row nearest t.
@@ -145,7 +174,16 @@ Value from_states(const ObservableDef& o, const std::string& dir, const post::H5
     zz.push_back(z);
   }
   if (want_through) return Value{0, 0, {}};
-  const double at = o.number.at("time");
+  // at = first_break / last_break: the study's zi / zp, the deflection at ti / tp (weft-post's
+  // summary reads it the same way: interpolated between the states at the break time).
+  double at = 0;
+  if (auto a = o.text.find("at"); a != o.text.end()) {
+    if (b.breaks.empty())
+      throw std::runtime_error(dir + "/erosion.csv: no yarn broke, so there is no " + a->second + " to read the deflection at");
+    at = a->second == "first_break" ? b.breaks.front().t : b.breaks.back().t;
+  } else {
+    at = o.number.at("time");
+  }
   if (at < tz.front() || at > tz.back()) {
     std::ostringstream s;
     s << h.path << ": time " << at << " s is outside the states (" << tz.front() << " to " << tz.back() << " s)";
@@ -168,12 +206,24 @@ const std::vector<std::string>& fabric_extractor_names() { return kNames; }
 void check_fabric_observable(const ObservableDef& o, std::vector<std::string>& errors) {
   const std::string entry = "observable '" + o.name + "'";
   const bool at = o.extractor == "fabric_deflection_at";
-  if (at && !o.number.count("time")) errors.push_back(entry + ": fabric_deflection_at needs time (a number, s)");
+  const bool at_break = at && o.text.count("at");
+  if (at && o.number.count("time") == at_break)
+    errors.push_back(entry + ": fabric_deflection_at needs time (a number, s) or at (\"first_break\" or \"last_break\"), one of them");
+  if (at_break && o.text.at("at") != "first_break" && o.text.at("at") != "last_break")
+    errors.push_back(entry + ": at = \"" + o.text.at("at") + "\" is not \"first_break\" (zi, at ti) or \"last_break\" (zp, at tp)");
+  const bool named = o.extractor == "fabric_yarn_break_time" || o.extractor == "fabric_yarn_break_group";
+  if (named && !o.text.count("yarn")) errors.push_back(entry + ": " + o.extractor + " needs yarn (a yarn name: Wp0, Wf1, ...)");
+  if (o.number.count("window") && !(o.number.at("window") > 0))
+    errors.push_back(entry + ": window must be > 0 (s)");
   for (const auto& [k, v] : o.number)
-    if (k != "bullet_part" && !(at && k == "time"))
+    if (k != "bullet_part" && !(at && k == "time") && !(o.extractor == "fabric_yarn_break_group" && k == "window"))
       errors.push_back(entry + ": option '" + k + "' is not one of " + o.extractor + "'s");
   for (const auto& [k, v] : o.text)
-    if (k != "layer") errors.push_back(entry + ": option '" + k + "' is not one of " + o.extractor + "'s");
+    if (k != "layer" && k != "layer_json" && !(at && k == "at") && !(named && k == "yarn"))
+      errors.push_back(entry + ": option '" + k + "' is not one of " + o.extractor + "'s");
+  if (o.text.count("layer") && o.text.count("layer_json"))
+    errors.push_back(entry + ": layer (relative to the run folder) and layer_json (relative to the campaign file) "
+                     "name the same file two ways; give one");
 }
 
 Value extract_fabric(const ObservableDef& o, const std::string& dir) {
@@ -182,6 +232,8 @@ Value extract_fabric(const ObservableDef& o, const std::string& dir) {
     const post::H5 h(dir + "/d3plot.h5");
     const Breaks b = read_breaks(o, dir, h);
     if (o.extractor == "fabric_broken_yarns") return Value{static_cast<double>(b.breaks.size()), 0, {}};
+    if (o.extractor == "fabric_yarn_break_time" || o.extractor == "fabric_yarn_break_group")
+      return named_yarn(o, dir, b);
     if (o.extractor == "fabric_first_break_time" || o.extractor == "fabric_perforation_time") {
       if (b.breaks.empty())
         return Value{0, 0, dir + "/erosion.csv: no yarn broke (" + std::to_string(b.events) + " erosion events)"};

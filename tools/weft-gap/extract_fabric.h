@@ -12,10 +12,18 @@
 //   projectile_residual_velocity -p_z / m of the bullet part in matsum's last row [m/s],
 //                                m = p0^2 / (2 KE0) from its first row
 //   fabric_deflection_at         largest -u_z of a node of a live yarn element (roles yarn,
-//                                yarn_nofail) at `time` [s], linear between the states [m]
+//                                yarn_nofail) at `time` [s], linear between the states [m];
+//                                or `at` = "first_break" / "last_break": at ti / tp (the
+//                                study's zi / zp; an error when no yarn broke)
+//   fabric_yarn_break_time       the break time of the yarn named by `yarn` ("Wp1") [s]; an
+//                                error when it did not break
+//   fabric_yarn_break_group      its place in the broken-yarn sequence (1 = the first group;
+//                                breaks within `window` s, default 0.5 us, share a group, as
+//                                weft-post prints "Wp1, Wf1 -> Wf0"); 0 when it did not break
 // Options: layer (text; the layer's metadata, `weft-layers show --json`: parts with roles, yarns
-// with element ranges; relative to the run folder; default "../layer.json", run.sh's layout),
-// bullet_part (default 10, the example's), time (fabric_deflection_at only, required).
+// with element ranges; relative to the run folder; default "../layer.json", run.sh's layout) or
+// layer_json (the same file relative to the campaign file: one layer for every run folder),
+// bullet_part (default 10, the example's), time or at (fabric_deflection_at only, one of them).
 #include <string>
 #include <vector>
 
