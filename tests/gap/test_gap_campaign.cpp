@@ -169,4 +169,12 @@ TEST(GapCampaign, LayerJsonIsRelativeToTheCampaignFile) {
   const std::string got = c.observables[0].text.at("layer_json");
   EXPECT_TRUE(fs::path(got).is_absolute()) << got;
   EXPECT_EQ(fs::path(got), fs::absolute(d.p / "meta" / "layer.json").lexically_normal());
+  // a pack's layers_json: each file of the list
+  text = kGood;
+  text.replace(text.find(obs), obs.size(), "extractor = \"fabric_layers_perforated\"\nlayers_json = \"a.json;../b.json\"\n");
+  d.write("sub/c.toml", text);
+  const Campaign p = load_campaign((d.p / "sub" / "c.toml").string());
+  EXPECT_EQ(p.observables[0].text.at("layers_json"),
+            fs::absolute(d.p / "sub" / "a.json").lexically_normal().string() + ";" +
+                fs::absolute(d.p / "b.json").lexically_normal().string());
 }

@@ -180,7 +180,7 @@ TEST(GapExtractFabric, Registered) {
     const auto& all = extractor_names();
     EXPECT_NE(std::find(all.begin(), all.end(), n), all.end()) << n;
   }
-  EXPECT_EQ(fabric_extractor_names().size(), 8u);
+  EXPECT_EQ(fabric_extractor_names().size(), 9u);
 }
 
 TEST(GapExtractFabric, KnownAnswers) {
@@ -413,4 +413,39 @@ TEST(GapExtractFabric, NamedYarnTimesAndPlaces) {
   check_observable(obs("fabric_yarn_break_time"), errors);
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_NE(errors[0].find("needs yarn"), std::string::npos) << errors[0];
+}
+
+// A pack of two "layers": the run's yarns (layer.json, passed: the bullet's top at -10 mm is below
+// Wp1's -5 mm) and a second layer made of the membrane shell's part 3 as a yarn (its nodes at
+// -30 mm from 2 us on, below the bullet: not passed). One of two; the first twice, two; a
+// bullet that stops at -3 mm, none.
+TEST(GapExtractFabric, LayersPerforatedCountsEachLayer) {
+  Out o;
+  write_all(o);
+  write_text(o.dir / "second.json", R"({"parts": [{"id": 3, "role": "yarn"}],
+    "yarns": [{"name": "Wp0", "ranges": [[11, 11]]}]})");
+  auto count = [&o](const std::string& files) {
+    ObservableDef d = obs("fabric_layers_perforated");
+    d.text["layers_json"] = files;
+    std::vector<std::string> errors;
+    check_observable(d, errors);
+    EXPECT_TRUE(errors.empty()) << (errors.empty() ? "" : errors[0]);
+    return extract(d, o.run.string());
+  };
+  const std::string first = (o.dir / "layer.json").string(), second = (o.dir / "second.json").string();
+  Value v = count(first + ";" + second);
+  ASSERT_TRUE(v.ok()) << v.error;
+  EXPECT_EQ(v.value, 1);
+  EXPECT_EQ(count(first + ";" + first).value, 2);
+  EXPECT_EQ(count(second).value, 0);
+  write_d3plot(o.run, /*through=*/false);
+  EXPECT_EQ(count(first + ";" + second).value, 0);
+  v = count(first + ";" + (o.dir / "none.json").string());
+  EXPECT_FALSE(v.ok());
+  EXPECT_NE(v.error.find("none.json"), std::string::npos) << v.error;
+  std::vector<std::string> errors;
+  ObservableDef d = obs("fabric_layers_perforated");
+  d.text["layer_json"] = first;  // one layer file where the pack needs its list
+  check_observable(d, errors);
+  EXPECT_EQ(errors.size(), 2u);
 }

@@ -373,6 +373,13 @@ Campaign parse_campaign(const std::string& text, const std::string& file, const 
       // The fabric extractors' layer_json is a file of the campaign, like the deck and the data.
       if (auto it = o.text.find("layer_json"); it != o.text.end())
         it->second = fs::absolute(resolve(dir, it->second)).lexically_normal().string();
+      if (auto it = o.text.find("layers_json"); it != o.text.end()) {  // one file per layer, ';' between
+        std::string all;
+        std::stringstream ss(it->second);
+        for (std::string f; std::getline(ss, f, ';');)
+          if (!f.empty()) all += (all.empty() ? "" : ";") + fs::absolute(resolve(dir, f)).lexically_normal().string();
+        it->second = all;
+      }
       check_observable(o, ck.errors);
       c.observables.push_back(o);
     }

@@ -229,7 +229,7 @@ const std::vector<std::string>& extractor_names() {
       "nodout_min",          "time_when",            "lead_crater",            "lead_remains",
       "fabric_broken_yarns", "fabric_first_break_time", "fabric_perforation_time", "perforated",
       "projectile_residual_velocity", "fabric_deflection_at", "fabric_yarn_break_time",
-      "fabric_yarn_break_group"};
+      "fabric_yarn_break_group", "fabric_layers_perforated"};
   return n;
 }
 

@@ -27,7 +27,8 @@ namespace post = weft::post;
 const std::vector<std::string> kNames = {"fabric_broken_yarns",     "fabric_first_break_time",
                                          "fabric_perforation_time", "perforated",
                                          "projectile_residual_velocity", "fabric_deflection_at",
-                                         "fabric_yarn_break_time",  "fabric_yarn_break_group"};
+                                         "fabric_yarn_break_time",  "fabric_yarn_break_group",
+                                         "fabric_layers_perforated"};
 
 std::string layer_path(const ObservableDef& o, const std::string& dir) {
   // layer_json: relative to the campaign file, made absolute when the campaign is read (one layer
@@ -138,6 +139,67 @@ Value residual_velocity(const ObservableDef& o, const std::string& dir) {
   return Value{-pz.back() / mass, 0.5 * (hi - lo), {}};
 }
 
+std::vector<int32_t> bullet_nodes_of(const ObservableDef& o, const post::H5& h) {
+  std::vector<int32_t> nodes;
+  if (!h.has("/mesh/solid/part_ids")) throw std::runtime_error(h.path + ": no solid elements (the bullet)");
+  const auto c = h.read<int32_t>("/mesh/solid/connectivity", H5T_NATIVE_INT32);
+  const auto p = h.read<int64_t>("/mesh/solid/part_ids", H5T_NATIVE_INT64);
+  for (size_t e = 0; e < p.size(); ++e)
+    if (p[e] == bullet_part(o))
+      for (int k = 0; k < 8; ++k) nodes.push_back(c[8 * e + k]);
+  if (nodes.empty())
+    throw std::runtime_error(h.path + ": no solid element of the bullet part " + std::to_string(bullet_part(o)));
+  return nodes;
+}
+
+std::vector<std::string> split_layers(const std::string& v) {
+  std::vector<std::string> out;
+  std::stringstream ss(v);
+  for (std::string x; std::getline(ss, x, ';');)
+    if (!x.empty()) out.push_back(x);
+  return out;
+}
+
+// A pack of layers (layers_json: one `weft-layers show --json` file per layer, ';' between them):
+// how many layers the whole bullet has passed, each by `perforated`'s test against that layer's
+// own intact yarns (its own yarn parts and breaks). A layer once passed stays passed.
+Value layers_perforated(const ObservableDef& o, const std::string& dir, const post::H5& h) {
+  struct Layer {
+    Breaks b;
+    std::map<std::string, double> broke_at;
+    bool through = false;
+  };
+  std::vector<Layer> layers;
+  for (const auto& f : split_layers(o.text.at("layers_json"))) {
+    ObservableDef one = o;
+    one.text.erase("layers_json");
+    one.text["layer_json"] = f;
+    Layer l;
+    l.b = read_breaks(one, dir, h);
+    for (const auto& k : l.b.breaks) l.broke_at[k.yarn] = k.t;
+    layers.push_back(std::move(l));
+  }
+  const auto bullet = bullet_nodes_of(o, h);
+  const auto conn = h.read<int32_t>("/mesh/shell/connectivity", H5T_NATIVE_INT32);
+  const auto part = h.read<int64_t>("/mesh/shell/part_ids", H5T_NATIVE_INT64);
+  const auto id = h.read<int64_t>("/mesh/shell/element_ids", H5T_NATIVE_INT64);
+  const auto st = h.states();
+  if (st.empty()) throw std::runtime_error(h.path + ": no states");
+  for (const auto& [t, g] : st) {
+    const auto alive = h.read<uint8_t>(g + "/shell/alive", H5T_NATIVE_UINT8);
+    const auto x = h.read<double>(g + "/coordinates", H5T_NATIVE_DOUBLE);
+    const auto u = h.read<double>(g + "/displacement", H5T_NATIVE_DOUBLE);
+    double z_top = -std::numeric_limits<double>::infinity();
+    for (int32_t n : bullet) z_top = std::max(z_top, x[3 * static_cast<size_t>(n) + 2]);
+    for (auto& l : layers)
+      if (!l.through)
+        l.through = z_top < post::fabric_state(t, alive, x, u, conn, part, id, l.b.yarn_parts, l.b.yarn_of, l.broke_at).z_intact;
+  }
+  double n = 0;
+  for (const auto& l : layers) n += l.through;
+  return Value{n, 0, {}};
+}
+
 // Per state: the fabric's deflection, and whether the bullet is through the intact fabric.
 Value from_states(const ObservableDef& o, const std::string& dir, const post::H5& h, const Breaks& b) {
   const auto st = h.states();
@@ -211,6 +273,11 @@ void check_fabric_observable(const ObservableDef& o, std::vector<std::string>& e
     errors.push_back(entry + ": fabric_deflection_at needs time (a number, s) or at (\"first_break\" or \"last_break\"), one of them");
   if (at_break && o.text.at("at") != "first_break" && o.text.at("at") != "last_break")
     errors.push_back(entry + ": at = \"" + o.text.at("at") + "\" is not \"first_break\" (zi, at ti) or \"last_break\" (zp, at tp)");
+  const bool pack = o.extractor == "fabric_layers_perforated";
+  if (pack && !o.text.count("layers_json"))
+    errors.push_back(entry + ": fabric_layers_perforated needs layers_json (the layers' files, ';' between them)");
+  if (pack && (o.text.count("layer") || o.text.count("layer_json")))
+    errors.push_back(entry + ": fabric_layers_perforated reads layers_json, one file per layer, not layer / layer_json");
   const bool named = o.extractor == "fabric_yarn_break_time" || o.extractor == "fabric_yarn_break_group";
   if (named && !o.text.count("yarn")) errors.push_back(entry + ": " + o.extractor + " needs yarn (a yarn name: Wp0, Wf1, ...)");
   if (o.number.count("window") && !(o.number.at("window") > 0))
@@ -219,7 +286,7 @@ void check_fabric_observable(const ObservableDef& o, std::vector<std::string>& e
     if (k != "bullet_part" && !(at && k == "time") && !(o.extractor == "fabric_yarn_break_group" && k == "window"))
       errors.push_back(entry + ": option '" + k + "' is not one of " + o.extractor + "'s");
   for (const auto& [k, v] : o.text)
-    if (k != "layer" && k != "layer_json" && !(at && k == "at") && !(named && k == "yarn"))
+    if (k != "layer" && k != "layer_json" && !(at && k == "at") && !(named && k == "yarn") && !(pack && k == "layers_json"))
       errors.push_back(entry + ": option '" + k + "' is not one of " + o.extractor + "'s");
   if (o.text.count("layer") && o.text.count("layer_json"))
     errors.push_back(entry + ": layer (relative to the run folder) and layer_json (relative to the campaign file) "
@@ -230,6 +297,7 @@ Value extract_fabric(const ObservableDef& o, const std::string& dir) {
   try {
     if (o.extractor == "projectile_residual_velocity") return residual_velocity(o, dir);
     const post::H5 h(dir + "/d3plot.h5");
+    if (o.extractor == "fabric_layers_perforated") return layers_perforated(o, dir, h);
     const Breaks b = read_breaks(o, dir, h);
     if (o.extractor == "fabric_broken_yarns") return Value{static_cast<double>(b.breaks.size()), 0, {}};
     if (o.extractor == "fabric_yarn_break_time" || o.extractor == "fabric_yarn_break_group")

@@ -20,6 +20,10 @@
 //   fabric_yarn_break_group      its place in the broken-yarn sequence (1 = the first group;
 //                                breaks within `window` s, default 0.5 us, share a group, as
 //                                weft-post prints "Wp1, Wf1 -> Wf0"); 0 when it did not break
+//   fabric_layers_perforated     a pack: how many of its layers (`layers_json`, one layer file
+//                                per layer, ';' between them, relative to the campaign file)
+//                                the whole bullet has passed, each by perforated's test against
+//                                that layer's own intact yarns
 // Options: layer (text; the layer's metadata, `weft-layers show --json`: parts with roles, yarns
 // with element ranges; relative to the run folder; default "../layer.json", run.sh's layout) or
 // layer_json (the same file relative to the campaign file: one layer for every run folder),
