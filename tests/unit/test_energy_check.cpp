@@ -1,11 +1,14 @@
 // The energy check (time/energy_check.h) on synthetic energy histories with a known answer:
 // energy made from nothing with zero initial energy, energy lost, a start-up transient, round-off
-// at rest, and a conserved exchange between accounts.
+// at rest, and a conserved exchange between accounts; the warning limit, the growth criterion,
+// and the check's state through the run state's bytes.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "time/energy_check.h"
+#include "time/run_state.h"
 #include "time/solver.h"
 
 namespace {
@@ -107,4 +110,130 @@ TEST(EnergyCheck, conserved_exchange_is_no_error_and_limit_zero_never_stops) {
   for (int64_t cycle = 0; cycle <= 100; cycle += 10) off.observe(at(100.0, 0.0, 1.0), {}, cycle);
   EXPECT_NEAR(off.error(), 0.99, 1e-12);
   EXPECT_FALSE(off.exceeded());
+}
+
+// ---- warning and growth (EnergyLimits) ----------------------------------------------------
+
+namespace {
+
+// A moving body (initial kinetic energy 100) whose internal energy grows by `made_per_output`
+// at each history output (every 10 cycles) with nothing booking it: energy made from nothing.
+weft::Energies making(int output, double made_per_output) {
+  weft::Energies e = at(100.0, made_per_output * output, 100.0);
+  return e;
+}
+
+}  // namespace
+
+// 3 % of the energy made slowly over 200 outputs: the stop limit (0.1) never sees it and the
+// growth over 10 outputs (0.15 %) is below the growth limit, so the run goes on, but the
+// warning limit (1 %) does: it warns once, at the first output past kPersistCycles above it.
+TEST(EnergyCheck, three_percent_made_slowly_warns_and_does_not_stop) {
+  weft::EnergyCheck check(1e-9, weft::EnergyLimits{});
+  int64_t first_over = -1;
+  for (int k = 0; k <= 200; ++k) {
+    const int64_t cycle = 10 * k;
+    const double err = check.observe(making(k, 3.0 / 200), {}, cycle);
+    if (first_over < 0 && err > 0.01) first_over = cycle;
+    EXPECT_FALSE(check.stop()) << "cycle " << cycle << " error " << err;
+    if (check.warned()) {
+      EXPECT_GE(check.warned_cycle() - first_over, weft::EnergyCheck::kPersistCycles);
+    }
+  }
+  EXPECT_NEAR(check.error(), 3.0 / 103.0, 1e-12);
+  ASSERT_TRUE(check.warned());
+  EXPECT_EQ(check.warned_cycle(), first_over + weft::EnergyCheck::kPersistCycles);
+  EXPECT_GT(check.warned_error(), 0.01);
+  EXPECT_LT(check.growth_max(), 0.01);
+  EXPECT_GT(check.growth_max(), 0.0) << "the error rose steadily: the window saw it";
+  // With the warning off the same run says nothing.
+  weft::EnergyCheck quiet(1e-9, weft::EnergyLimits{0.1, 0.0, 0.01});
+  for (int k = 0; k <= 200; ++k) quiet.observe(making(k, 3.0 / 200), {}, 10 * k);
+  EXPECT_FALSE(quiet.warned());
+  EXPECT_FALSE(quiet.stop());
+}
+
+// 3 % made within 10 outputs (0.3 % each) and going on: the growth criterion stops the run at
+// about 3 %, long before the stop limit of 10 % would.
+TEST(EnergyCheck, energy_made_fast_and_steadily_stops_on_growth) {
+  weft::EnergyCheck check(1e-9, weft::EnergyLimits{});
+  int stopped_at = -1;
+  for (int k = 0; k <= 100 && stopped_at < 0; ++k) {
+    check.observe(making(k, 0.3), {}, 10 * k);
+    if (check.stop()) stopped_at = k;
+  }
+  ASSERT_EQ(stopped_at, weft::EnergyCheck::kGrowthOutputs + 1)
+      << "the first output with 10 rises behind it (the first rise is from output 1 to 2)";
+  EXPECT_TRUE(check.growing());
+  EXPECT_FALSE(check.exceeded());
+  EXPECT_GT(check.error(), 0.02);
+  EXPECT_LT(check.error(), 0.04);
+  // Growth off: only the stop limit, at 10 % for 20 cycles.
+  weft::EnergyCheck no_growth(1e-9, weft::EnergyLimits{0.1, 0.01, 0.0});
+  int k = 0;
+  for (; k <= 100 && !no_growth.stop(); ++k) no_growth.observe(making(k, 0.3), {}, 10 * k);
+  EXPECT_TRUE(no_growth.exceeded());
+  EXPECT_GT(no_growth.error(), 0.1);
+}
+
+// A clean run: a start-up transient of order one at the first output (half-step kinetic
+// energy), then round-off of 1e-5 either way. Neither warns nor stops; the largest error is
+// the transient, the largest lasting one the round-off.
+TEST(EnergyCheck, clean_run_with_a_transient_neither_warns_nor_stops) {
+  weft::EnergyCheck check(1e-9, weft::EnergyLimits{});
+  weft::Energies e = at(0.5, 0.0);
+  e.external_work = 1.0;
+  check.observe(e, {}, 1);
+  for (int k = 1; k <= 300; ++k) {
+    const double f = k / 300.0;
+    const double noise = (k % 7 < 3 ? 1e-5 : -1e-5) * 10.0;
+    e = at(10.0 * (1 - f) + noise, 10.0 * f);
+    e.external_work = 10.0;
+    check.observe(e, {}, 10 * k);
+    EXPECT_FALSE(check.stop()) << k;
+  }
+  EXPECT_FALSE(check.warned());
+  EXPECT_NEAR(check.max_abs_error(), 0.5, 1e-12);
+  EXPECT_LT(check.lasting_max(), 2e-5);
+  // An error of 5 % at one output only (a crush's first contact cycle): no warning either.
+  weft::EnergyCheck spike(1e-9, weft::EnergyLimits{});
+  for (int k = 0; k <= 50; ++k) spike.observe(at(100.0, k == 20 ? 5.0 : 0.0, 100.0), {}, 10 * k);
+  EXPECT_FALSE(spike.warned());
+  EXPECT_FALSE(spike.stop());
+  EXPECT_NEAR(spike.max_abs_error(), 5.0 / 105.0, 1e-12);
+}
+
+// The check's state travels with the run state (format 7): a check restored from the bytes of
+// a run state part-way continues exactly as the uninterrupted one (same warning cycle, same
+// stop, same every field), and takes the limits of the run it is restored into.
+TEST(EnergyCheck, a_restored_check_continues_as_the_uninterrupted_one) {
+  auto run = [](weft::EnergyCheck& c, int from, int to) {
+    for (int k = from; k < to && !c.stop(); ++k) c.observe(making(k, k < 40 ? 0.05 : 0.4), {}, 10 * k);
+  };
+  weft::EnergyCheck whole(1e-9, weft::EnergyLimits{});
+  run(whole, 0, 200);
+  ASSERT_TRUE(whole.warned());
+  ASSERT_TRUE(whole.growing()) << "the test wants the growth window across the restart";
+  for (int split : {25, 45, 47}) {
+    weft::EnergyCheck first(1e-9, weft::EnergyLimits{});
+    run(first, 0, split);
+    weft::RunState s;
+    s.energy_check = first;
+    const weft::RunState back = weft::run_state_from_bytes(weft::run_state_bytes(s), "check.state");
+    weft::EnergyCheck resumed = back.energy_check;
+    run(resumed, split, 200);
+    EXPECT_EQ(std::memcmp(&resumed, &whole, sizeof whole), 0) << "split at output " << split;
+    EXPECT_EQ(resumed.warned_cycle(), whole.warned_cycle());
+    EXPECT_EQ(resumed.error(), whole.error());
+    // A check restored fresh (what a format-6 state had: no window, no warning) goes elsewhere.
+    weft::EnergyCheck fresh(1e-9, weft::EnergyLimits{});
+    run(fresh, split, 200);
+    EXPECT_NE(std::memcmp(&fresh, &whole, sizeof whole), 0) << split;
+  }
+  weft::EnergyCheck limits = whole;
+  limits.set_limits({0.2, 0.05, 0.0});
+  EXPECT_EQ(limits.limit(), 0.2);
+  EXPECT_EQ(limits.warn_limit(), 0.05);
+  EXPECT_EQ(limits.growth_limit(), 0.0);
+  EXPECT_EQ(limits.warned_cycle(), whole.warned_cycle()) << "a warning given stays given";
 }

@@ -172,8 +172,8 @@ TEST(RunState, a_state_without_the_rotational_dofs_of_this_run_is_refused) {
   }
 }
 
-// The format is the first field after the magic and the byte-order mark; a state of format 5
-// (before rigid prescribed motion) or of a later weft is refused by read_run_state, not read field by field.
+// The format is the first field after the magic and the byte-order mark; a state of format 6
+// (before the energy check's warning and growth state) or of a later weft is refused by read_run_state, not read field by field.
 TEST(RunState, a_state_of_another_format_is_refused_as_older_or_newer) {
   const Model m = model_of(plate_deck(20));
   Solver s(m, weft::testing::plugins(), weft::testing::quiet_run());
@@ -182,7 +182,7 @@ TEST(RunState, a_state_of_another_format_is_refused_as_older_or_newer) {
   int32_t fmt = 0;
   std::memcpy(&fmt, bytes.data() + at, sizeof fmt);
   ASSERT_EQ(fmt, RunState::kFormat);
-  ASSERT_EQ(RunState::kFormat, 6);
+  ASSERT_EQ(RunState::kFormat, 7);
   EXPECT_NO_THROW(run_state_from_bytes(bytes, "same.state"));
   auto refusal = [&](int32_t f) {
     std::string b = bytes;
@@ -194,8 +194,8 @@ TEST(RunState, a_state_of_another_format_is_refused_as_older_or_newer) {
     }
     return std::string("(read)");
   };
-  const std::string older = refusal(5), newer = refusal(7);
-  EXPECT_NE(older.find("other.state: run state format 5 is older than this weft's (format 6"), std::string::npos) << older;
-  EXPECT_NE(older.find("rotational dofs"), std::string::npos) << older;
-  EXPECT_NE(newer.find("other.state: run state format 7 is newer than this weft's (format 6)"), std::string::npos) << newer;
+  const std::string older = refusal(6), newer = refusal(8);
+  EXPECT_NE(older.find("other.state: run state format 6 is older than this weft's (format 7"), std::string::npos) << older;
+  EXPECT_NE(older.find("energy check's warning and growth state"), std::string::npos) << older;
+  EXPECT_NE(newer.find("other.state: run state format 8 is newer than this weft's (format 7)"), std::string::npos) << newer;
 }

@@ -14,7 +14,10 @@ weft_add_test(NAME test_free_flight LABEL verification SOURCES
 weft_add_test(NAME test_run_state LABEL verification SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/test_run_state.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_run_state_rotations.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/test_run_state_segment_contact.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/test_run_state_segment_contact.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/test_run_state_eroding.cpp)
+# The energy check's warning and growth on whole runs, *WEFT_ENERGY_CHECK, restart of the check.
+weft_add_test(NAME test_energy_warning LABEL verification SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_energy_warning.cpp)
 # shell_bt (Belytschko-Tsay bending shell) against Kirchhoff/Mindlin/Timoshenko closed forms.
 weft_add_test(NAME test_shell_bt LABEL verification SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/test_shell_bt.cpp)

@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a keyword deck");
   std::string deck, out = "out";
   int threads = 0;
-  double energy_error_limit = 0.1;
+  double energy_error_limit = 0.1, energy_warning_limit = 0.01, energy_growth_limit = 0.01;
   bool no_step_check = false;
   int64_t step_check_interval = 0;
   std::string save_state, restart;
@@ -87,10 +87,17 @@ int main(int argc, char** argv) {
   run->add_option("--plugins", plugin_dirs, "extra plugin directory (searched first)");
   run->add_flag("--strict", strict, strict_help);
   run->add_flag("--allow-unsupported", allow_unsupported, allow_help);
-  run->add_option("--energy-error-limit", energy_error_limit,
+  // Given, they override the deck's *WEFT_ENERGY_CHECK (docs/energy-check.md).
+  auto* stop_opt = run->add_option("--energy-error-limit", energy_error_limit,
                   "stop when |energy error| (energy made or lost / largest energy of the run) "
-                  "exceeds this; 0: never")
-      ->capture_default_str();
+                  "exceeds this for 20 cycles; 0: never (default: *WEFT_ENERGY_CHECK STOP, else 0.1)");
+  auto* warn_opt = run->add_option("--energy-warning-limit", energy_warning_limit,
+                  "warn (log and end report) when |energy error| exceeds this for 20 cycles; 0: "
+                  "never (default: *WEFT_ENERGY_CHECK WARN, else 0.01)");
+  auto* growth_opt = run->add_option("--energy-growth-limit", energy_growth_limit,
+                  "stop when |energy error|, above the warning limit, rose at each of the last 10 "
+                  "history outputs and by more than this over them; 0: never (default: "
+                  "*WEFT_ENERGY_CHECK GROWTH, else 0.01)");
   run->add_flag("--no-step-check", no_step_check,
                  "take the element steps as they are (LS-DYNA's way) instead of checking them "
                  "against the critical step of the assembled model at the first cycle");
@@ -217,7 +224,9 @@ int main(int argc, char** argv) {
     weft::RunOptions opt;
     opt.out_dir = out;
     opt.threads = threads;
-    opt.energy_error_limit = energy_error_limit;
+    if (stop_opt->count() > 0) opt.energy_error_limit = energy_error_limit;
+    if (warn_opt->count() > 0) opt.energy_warning_limit = energy_warning_limit;
+    if (growth_opt->count() > 0) opt.energy_growth_limit = energy_growth_limit;
     opt.step_check = !no_step_check;
     opt.step_check_interval = step_check_interval;
     // Owned through a pointer so that the run can be ended before _Exit below.
@@ -292,6 +301,10 @@ int main(int argc, char** argv) {
                 e.kinetic, e.internal, e.hourglass, e.sliding, e.external_work, e.rigidwall,
                 e.eroded_internal + e.eroded_kinetic + e.eroded_hourglass, e.ratio(),
                 r.energy_error, r.energy_error_max, solver.added_mass());
+    // The energy check's warning, in the end report too: a run that made a few per cent of its
+    // energy from nothing must not end looking like a clean one.
+    if (r.energy_warning)
+      std::printf("WARNING: energy balance: %s\n", r.energy_warning_text.c_str());
     if (r.step_checks > 0)
       std::printf("global step check (%d): min element step / critical step %.4f, element steps "
                   "scaled by %.4f\n",

@@ -15,6 +15,7 @@
 #include "io/control_contact_repeat.h"
 #include "io/keywords_rigid.h"
 #include "io/keywords_loads.h"
+#include "io/keywords_energy_check.h"
 #include "io/keywords_output.h"
 #include "model/validate.h"
 
@@ -2588,6 +2589,9 @@ const std::vector<HandlerEntry>& handler_table() {
        "write the end state of a normal termination as DIR/dynain (*NODE, *ELEMENT_SHELL_THICKNESS, "
        "*INITIAL_STRESS_SHELL of the shells of PSID, 0: all)", {{"card 1", kSpringback}}},
       {"*CONTROL_CPU", {}, read_control_cpu, kRead, "CPU-time limit", {{"card 1", kControlCpu}}},
+      {"*WEFT_ENERGY_CHECK", {}, read_weft_energy_check, kRead,
+       "weft's own keyword (not LS-DYNA's): limits of the energy check, stop, warning and growth "
+       "(docs/energy-check.md)", {{"card 1", energy_check_layout::kEnergyCheck}}},
       {"*CONTROL_OUTPUT", {}, read_ignored, kOutput, "LS-DYNA's printout controls"},
       {"*CONTROL_ENERGY", {}, read_ignored, kOutput,
        "which energies LS-DYNA computes for output; weft computes all of them"},

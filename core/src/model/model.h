@@ -232,6 +232,14 @@ struct Springback {
   SourceLoc loc;
 };
 
+// *WEFT_ENERGY_CHECK (weft's own keyword, io/keywords_energy_check.h): the limits of the energy
+// check (time/energy_check.h), fractions of the run's energy scale; 0: that criterion off.
+struct EnergyCheckControl {
+  bool given = false;
+  double stop = 0.1, warn = 0.01, growth = 0.01;
+  SourceLoc loc;
+};
+
 // A *CONTACT_ keyword as read. Surfaces are the deck's ids; the core builds the segments.
 struct ContactDef {
   int64_t id = 0;       // CID of the _ID/_TITLE card; else the 1-based position among contacts
@@ -331,6 +339,7 @@ struct Model {
   double control_hourglass_qh = 0.1;
   OutputRequests output;
   Springback springback;
+  EnergyCheckControl energy_check;
   std::vector<std::string> plugin_paths;  // from the run file / command line
   std::vector<std::string> warnings;      // file:line: text
   // --allow-unsupported: what weft does not implement is a warning, not an error (validate).

@@ -10,6 +10,7 @@ namespace weft {
 
 double EnergyCheck::observe(const Energies& e, const std::vector<double>& contact_sliding,
                             int64_t cycle) {
+  const double prev = error_;  // the last output's error (0 before the first)
   cycle_ = cycle;
   created_ = 0.0;
   worst_contact_ = -1;
@@ -29,11 +30,40 @@ double EnergyCheck::observe(const Energies& e, const std::vector<double>& contac
   const double imbalance = e.total() - (e.initial_total + e.external_work);
   error_ = (imbalance + created_) / scale_;
   if (!std::isfinite(error_)) error_ = std::numeric_limits<double>::infinity();
-  max_abs_ = std::max(max_abs_, std::abs(error_));
-  if (!(std::abs(error_) <= limit_)) {
+  const double a = std::abs(error_);
+  max_abs_ = std::max(max_abs_, a);
+  // Persistence of the stop and the warning: the first cycle of the stretch above each limit.
+  // (A NaN-free error; an infinite one is above every limit.)
+  if (!(a <= limit_)) {
     if (over_since_ < 0) over_since_ = cycle;
   } else {
     over_since_ = -1;
+  }
+  if (warn_limit_ > 0.0 && !(a <= warn_limit_)) {
+    if (warn_since_ < 0) warn_since_ = cycle;
+    if (warned_cycle_ < 0 && cycle - warn_since_ >= kPersistCycles) {
+      warned_cycle_ = cycle;
+      warned_error_ = error_;
+    }
+  } else {
+    warn_since_ = -1;
+  }
+  // Growth: |error| rose at each of the last kGrowthOutputs outputs, keeping its sign.
+  const double last_abs = recent_[recent_at_];
+  if (outputs_ > 0 && a > last_abs && (error_ > 0.0) == (prev > 0.0) && prev != 0.0)
+    rising_ = std::min(rising_ + 1, kGrowthOutputs);
+  else
+    rising_ = 0;
+  recent_at_ = (recent_at_ + 1) % (kGrowthOutputs + 1);
+  recent_[recent_at_] = a;
+  ++outputs_;
+  if (outputs_ > 1) lasting_max_ = std::max(lasting_max_, std::min(a, last_abs));
+  growing_ = 0;
+  if (rising_ == kGrowthOutputs) {
+    // The oldest entry of the ring is the output kGrowthOutputs before this one.
+    const double rise = a - recent_[(recent_at_ + 1) % (kGrowthOutputs + 1)];
+    if (std::isfinite(rise)) growth_max_ = std::max(growth_max_, rise);
+    growing_ = growth_limit_ > 0.0 && a > std::max(warn_limit_, 0.0) && !(rise < growth_limit_) ? 1 : 0;
   }
   return error_;
 }

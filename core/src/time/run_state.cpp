@@ -290,8 +290,10 @@ void fields(IO& io, S& s) {
     io.pod(k.work2);
   }
   // Written as its bytes: it must have no padding (energy_check.h keeps it so).
-  static_assert(sizeof(EnergyCheck) == 6 * sizeof(double) + 2 * sizeof(int32_t) + 2 * sizeof(int64_t));
+  static_assert(sizeof(EnergyCheck) == (11 + EnergyCheck::kGrowthOutputs + 1) * sizeof(double) +
+                                         4 * sizeof(int32_t) + 5 * sizeof(int64_t));
   io.pod(s.energy_check);
+  io.pod(s.next_history);  // format 7
   // Rigid bodies field by field (the struct has padding after `nodal`).
   uint64_t nb = s.rigid_bodies.size();
   io.count(nb, sizeof(RigidBodyState::id));
@@ -320,6 +322,7 @@ void fields(IO& io, S& s) {
     io.pod(s.contact_state_saved[c]);
     io.vec(s.contact_state[c]);
   }
+  io.vec(s.surface_pending);  // format 7
 }
 
 }  // namespace
@@ -366,7 +369,8 @@ RunState read_stream(std::istream& f, const std::string& what) {
   if (s.format < RunState::kFormat)
     throw RunStateError(what + ": run state format " + std::to_string(s.format) + " is older than this weft's (format " +
                         std::to_string(RunState::kFormat) + ", which adds the nodal rotational dofs of bending " +
-                        "shells (5) and the pending work of rigid bodies' prescribed motion (6)); write the state again with this weft (rerun to the restart time, or reweave the layer)");
+                        "shells (5), the pending work of rigid bodies' prescribed motion (6) and the energy " +
+                        "check's warning and growth state and the contact surfaces of an eroded state (7)); write the state again with this weft (rerun to the restart time, or reweave the layer)");
   if (s.format > RunState::kFormat)
     throw RunStateError(what + ": run state format " + std::to_string(s.format) + " is newer than this weft's (format " +
                         std::to_string(RunState::kFormat) + "); read it with the weft that wrote it");

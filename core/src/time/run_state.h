@@ -84,9 +84,11 @@ struct RunStateKick {
 struct RunState {
   // 2: step_scale added. 3: rigid bodies. 4: contact plugins' history. 5: nodal rotational
   // dofs (angular velocity, rotary inertia). 6: the pending half of the work of a rigid body's
-  // prescribed motion. A file of another format is refused by read_run_state, saying whether it
-  // is older or newer than this weft.
-  static constexpr int kFormat = 6;
+  // prescribed motion. 7: the energy check's warning and growth state (time/energy_check.h),
+  // and the elements eroded since the last contact surface rebuild (surface_pending).
+  // A file of another format is refused by read_run_state, saying whether it is older or newer
+  // than this weft.
+  static constexpr int kFormat = 7;
   int format = kFormat;
   std::string solver_version;
   std::vector<RunStatePlugin> plugins;  // sorted by kind, name
@@ -122,11 +124,21 @@ struct RunState {
   // plugin could give it (1) or keeps history a restart loses (0).
   std::vector<std::vector<double>> contact_state;
   std::vector<uint8_t> contact_state_saved;
+  // Eroding runs (format 7): the elements eroded since the contact surfaces were last rebuilt,
+  // as (group index, element index) pairs. Their faces are still in the surfaces the contacts
+  // are bound to (an erosion in the step selection, ERODE/DTMIN, comes after the contact of its
+  // cycle: the rebuild is due at the next one). A restart binds fresh contacts to the surfaces
+  // of the eroded state with these elements alive, then rebuilds when the run would have.
+  std::vector<int64_t> surface_pending;
 
   Energies energies;  // running accounts (external work, walls, damping, mass scaling, ...)
   double added_mass = 0.0;
   std::vector<RunStateKick> kicks;  // constraint impulses whose second energy half is still due
   EnergyCheck energy_check{0.0, 0.0};
+  // The time of the next history output the run would have written (format 7): the check
+  // takes the restarted run's first row only if it falls there, so that it judges at the
+  // outputs of the uninterrupted run (a state taken at a cycle boundary goes on bitwise).
+  double next_history = 0.0;
   // Rigid bodies (model/rigid_body.h), in the solver's body order, and whether their half-step
   // kinetic-energy values are held.
   std::vector<RigidBodyState> rigid_bodies;

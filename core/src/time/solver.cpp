@@ -10,7 +10,9 @@
 #include <csignal>
 #include <ctime>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <type_traits>
@@ -167,6 +169,10 @@ struct Solver::Impl {
   double contact_dt = std::numeric_limits<double>::infinity();
   int64_t contact_dt_id = 0;
   bool surfaces_dirty = false;         // an element eroded: rebuild contact surfaces
+  // The elements (group, index) eroded since the contact surfaces were last rebuilt: their
+  // faces are still in the bound surfaces. A run state carries them (RunState::surface_pending)
+  // so that a restart rebuilds the surfaces the contacts were bound to, not the current ones.
+  std::vector<std::pair<int32_t, int64_t>> eroded_since_rebuild;
   // Erosion log (DIR/erosion.csv): one event per element deleted, in the order of deletion.
   // Only events are kept (no per-cycle cost); written at history outputs, so a failed run's
   // log is cut back with its other histories.
@@ -247,6 +253,14 @@ struct Solver::Impl {
   Energies en;  // running accumulators (external work, rigid wall, eroded)
   Energies en_t0;  // `en` at t^0, before the first cycle books any work (write_histories)
   EnergyCheck echeck{0.0, 0.0};
+  // restore_state: the next history row is the restart's own; the check takes it only if the
+  // run that wrote the state would have had an output there (its next one was due,
+  // RunState::next_history), else it only measures it (EnergyCheck::peek).
+  bool restored_row = false;
+  double restored_next_hist = 0.0;
+  double next_hist = 0.0;  // time of the next history output of run() (the run state's)
+  // This run's limits: the deck's *WEFT_ENERGY_CHECK, then RunOptions (the command line).
+  EnergyLimits energy_limits() const;
   // Internal + hourglass + kinetic energy of each group at the last history output: a run
   // stopped by the energy check names the part whose energy grew most since then.
   std::vector<double> part_energy_prev;
@@ -299,6 +313,11 @@ struct Solver::Impl {
                             double dt_avg);
   Energies current_energies() const;
   std::string energy_error_report(int64_t group) const;
+  // The energy check's warning (the run goes on), said once when the limit is first exceeded;
+  // a restart of a run that had warned says it from the restored check.
+  std::string energy_warning_report(int64_t group, bool with_source = true) const;
+  std::string energy_warning_text;
+  std::string energy_source(int64_t group) const;
   // scratch: [count * traits.scratch_size] for internal_forces (nullptr for the read-only calls).
   ElementBlock block_view(Group& g, int64_t start, int64_t count, double* scratch = nullptr);
 };
@@ -307,6 +326,7 @@ struct Solver::Impl {
 // to the eroded account, its nodes lose one live element, its force slice is cleared.
 void Solver::Impl::erode(Group& g, int64_t e, int why, double value) {
   surfaces_dirty = true;
+  eroded_since_rebuild.emplace_back(static_cast<int32_t>(&g - groups.data()), e);
   ErosionEvent ev;
   ev.t = t;
   ev.cycle = cycle;
@@ -453,7 +473,16 @@ void Solver::Impl::setup() {
     for (double mm : g.nodal_mass) mass += mm;
     floor += 0.5e-12 * mass * g.minfo.youngs / g.minfo.density;
   }
-  echeck = EnergyCheck(floor, opt.energy_error_limit);
+  echeck = EnergyCheck(floor, energy_limits());
+}
+
+EnergyLimits Solver::Impl::energy_limits() const {
+  EnergyLimits l;
+  if (model.energy_check.given) l = {model.energy_check.stop, model.energy_check.warn, model.energy_check.growth};
+  if (opt.energy_error_limit) l.stop = *opt.energy_error_limit;
+  if (opt.energy_warning_limit) l.warn = *opt.energy_warning_limit;
+  if (opt.energy_growth_limit) l.growth = *opt.energy_growth_limit;
+  return l;
 }
 
 void Solver::Impl::setup_groups(Diagnostics& d) {
@@ -1537,6 +1566,7 @@ void Solver::Impl::rebuild_surfaces() {
     for (const SurfaceData* d : {&c.surf_a, &c.surf_b})
       for (int32_t gi : d->src_group) contact_shells = contact_shells || gi >= 0;
   surfaces_dirty = false;
+  eroded_since_rebuild.clear();
 }
 
 // The element init again on the reference geometry the IGNORE 0 moves made (element state
@@ -2243,16 +2273,10 @@ ModelSummary Solver::summary() const {
   return s;
 }
 
-// Why the energy check stopped a run: the error, its scale, where energy was made (a contact
-// whose sliding energy went negative, or the part whose energy grew most since the last
-// history output).
-std::string Solver::Impl::energy_error_report(int64_t group) const {
-  char buf[320];
-  std::snprintf(buf, sizeof buf,
-                "energy error %+.4g of the largest energy so far (%.6g), beyond the limit %g: "
-                "the energy balance is lost",
-                echeck.error(), echeck.scale(), echeck.limit());
-  std::string msg = buf;
+// Where the energy check found energy made: a contact whose sliding energy went negative, or
+// the part whose energy grew most since the last history output.
+std::string Solver::Impl::energy_source(int64_t group) const {
+  std::string msg;
   if (echeck.worst_contact() >= 0 && echeck.created() > 0.01 * std::abs(echeck.error()) * echeck.scale()) {
     const ContactRun& c = contacts[echeck.worst_contact()];
     msg += "; contact " + std::to_string(c.def->id) + " (" + c.def->keyword +
@@ -2264,8 +2288,67 @@ std::string Solver::Impl::energy_error_report(int64_t group) const {
            (g.part_title.empty() ? "" : " '" + g.part_title + "'") +
            " grew most since the last history output";
   }
-  msg += " (--energy-error-limit sets the limit)";
   return msg;
+}
+
+namespace {
+// WEFT_ENERGY_LOG=FILE (a diagnostic): every run appends one line of what the energy check
+// measured, so that the limits can be judged against a whole suite's runs
+// (docs/energy-check.md): status, cycles, final and largest |error|, the largest lasting one,
+// the largest growth over kGrowthOutputs rising outputs, whether it warned.
+void energy_log(const RunResult& r, const std::string& out_dir, const std::string& title) {
+  const char* path = std::getenv("WEFT_ENERGY_LOG");
+  if (!path || !*path) return;
+  if (FILE* f = std::fopen(path, "a")) {
+    const char* st = r.status == RunResult::Status::completed ? "completed"
+                     : r.status == RunResult::Status::failed  ? "failed"
+                                                              : "interrupted";
+    // The command line names the run (a test's --gtest_filter, a weft run's deck).
+    std::string cmd;
+    if (std::ifstream c("/proc/self/cmdline", std::ios::binary); c)
+      for (char ch; c.get(ch);) cmd += ch == '\0' ? ' ' : ch;
+    std::fprintf(f, "%s\t%lld\t%+.3e\t%.3e\t%.3e\t%.3e\t%d\t%s\t%s\t%s\n", st,
+                 static_cast<long long>(r.cycles), r.energy_error, r.energy_error_max,
+                 r.energy_error_lasting, r.energy_error_growth, r.energy_warning ? 1 : 0,
+                 out_dir.c_str(), title.c_str(), cmd.c_str());
+    std::fclose(f);
+  }
+}
+
+constexpr const char* kLimitsHint =
+    " (*WEFT_ENERGY_CHECK STOP WARN GROWTH, or weft run --energy-error-limit, "
+    "--energy-warning-limit, --energy-growth-limit set the limits)";
+}  // namespace
+
+// Why the energy check stopped a run: the error, its scale, the criterion (the stop limit held
+// for kPersistCycles, or the growth), where energy was made.
+std::string Solver::Impl::energy_error_report(int64_t group) const {
+  char buf[400];
+  if (echeck.exceeded())
+    std::snprintf(buf, sizeof buf,
+                  "energy error %+.4g of the largest energy so far (%.6g), beyond the limit %g: "
+                  "the energy balance is lost",
+                  echeck.error(), echeck.scale(), echeck.limit());
+  else
+    std::snprintf(buf, sizeof buf,
+                  "energy error %+.4g of the largest energy so far (%.6g) rose at each of the last "
+                  "%d history outputs, by more than the growth limit %g, beyond the warning limit "
+                  "%g: energy is being made or lost steadily",
+                  echeck.error(), echeck.scale(), EnergyCheck::kGrowthOutputs, echeck.growth_limit(),
+                  echeck.warn_limit());
+  return buf + energy_source(group) + kLimitsHint;
+}
+
+std::string Solver::Impl::energy_warning_report(int64_t group, bool with_source) const {
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "energy error %+.4g of the largest energy so far (%.6g) at cycle %lld, beyond the "
+                "warning limit %g for %lld cycles: %s; the run goes on",
+                echeck.warned_error(), echeck.scale(), static_cast<long long>(echeck.warned_cycle()),
+                echeck.warn_limit(), static_cast<long long>(EnergyCheck::kPersistCycles),
+                echeck.warned_error() > 0 ? "energy is made from nothing"
+                                          : "energy is lost without being booked in any account");
+  return buf + (with_source ? energy_source(group) : std::string()) + kLimitsHint;
 }
 
 RunResult Solver::run() {
@@ -2486,8 +2569,14 @@ RunResult Solver::run() {
     res.energies = e;
     std::vector<double> sliding(I.contacts.size());
     for (size_t c = 0; c < I.contacts.size(); ++c) sliding[c] = I.contacts[c].sliding;
-    res.energy_error = I.echeck.observe(e, sliding, I.cycle);
+    // The first row of a restored run is not an output of the uninterrupted run: measured, not
+    // taken by the check (EnergyCheck::peek).
+    const bool own_row = I.restored_row && I.t < I.restored_next_hist * (1 - 1e-12);
+    res.energy_error = own_row ? I.echeck.peek(e, sliding) : I.echeck.observe(e, sliding, I.cycle);
+    I.restored_row = false;
     res.energy_error_max = I.echeck.max_abs_error();
+    res.energy_error_lasting = I.echeck.lasting_max();
+    res.energy_error_growth = I.echeck.growth_max();
     // Per part: matsum's row, and the growth of its energy since the last output.
     std::vector<double> part_energy(I.groups.size());
     grew_most = -1;
@@ -2601,6 +2690,7 @@ RunResult Solver::run() {
     if (dt_o > 0) hist_dt = hist_dt > 0 ? std::min(hist_dt, dt_o) : dt_o;
   if (hist_dt <= 0) hist_dt = span / 100;
   double next_d3 = 0.0, next_hist = 0.0;
+  I.next_hist = 0.0;
 
   // Signals: finish the cycle, write the state and histories, then leave.
   g_signal.store(0);
@@ -2780,8 +2870,19 @@ RunResult Solver::run() {
     I.timing.nodal += lap();
     // 4. outputs at t^n
     if (hist_due) {
+      const bool warned_before = I.echeck.warned();
       write_histories(I.ke_cycle);
+      if (!warned_before && I.echeck.warned()) {
+        // Once, when the warning limit has first held for kPersistCycles; the run goes on.
+        I.energy_warning_text = "cycle " + std::to_string(I.cycle) + ", time " + fmt_g(I.t) + ": " +
+                                I.energy_warning_report(grew_most);
+        std::fprintf(stderr, "weft: warning: %s\n", I.energy_warning_text.c_str());
+        I.run_warnings.push_back(I.energy_warning_text);
+      }
+      res.energy_warning = I.echeck.warned();
+      res.energy_warning_text = I.energy_warning_text;
       next_hist = next_output(I.t, hist_dt);
+      I.next_hist = next_hist;
       // ENDMAS, ENDENG, and the energy check (time/energy_check.h), which replaces the energy
       // ratio as the guard: the ratio says nothing when the initial energy is zero and nothing
       // when contact makes energy and books it as negative sliding energy. The row just
@@ -2802,7 +2903,7 @@ RunResult Solver::run() {
                       fmt_g(I.endeng) + ")";
         break;
       }
-      if (I.echeck.exceeded()) {
+      if (I.echeck.stop()) {
         res.status = RunResult::Status::failed;
         res.message = "cycle " + std::to_string(I.cycle) + ", time " + fmt_g(I.t) + ": " +
                       I.energy_error_report(grew_most);
@@ -2934,6 +3035,11 @@ RunResult Solver::run() {
   res.timing = I.timing;
   I.memory_use(res.bytes_per_node, res.bytes_per_element, res.good_state_bytes_per_element);
   res.warnings = I.run_warnings;
+  res.energy_warning = I.echeck.warned();
+  res.energy_warning_text = I.energy_warning_text;
+  res.energy_error_lasting = I.echeck.lasting_max();
+  res.energy_error_growth = I.echeck.growth_max();
+  energy_log(res, I.opt.out_dir, I.model.title);
   return res;
 }
 
@@ -3300,6 +3406,12 @@ RunState Solver::take_state() const {
   s.added_mass = I.added_mass;
   for (const auto& k : I.kicks_prev) s.kicks.push_back({k.dof, k.impulse, k.wall, k.work2});
   s.energy_check = I.echeck;
+  s.next_history = I.next_hist;
+  if (!I.contacts.empty())
+    for (const auto& [g, e] : I.eroded_since_rebuild) {
+      s.surface_pending.push_back(g);
+      s.surface_pending.push_back(e);
+    }
   return s;
 }
 
@@ -3373,6 +3485,35 @@ std::vector<std::string> Solver::restore_state(const RunState& s) {
   }
   for (size_t k = 0; k < I.tied.size(); ++k) I.tied[k].released = s.ties[k].released;
   if (!I.tied.empty()) I.update_tie_mass();
+  // After erosion the contacts were bound to surfaces rebuilt without the eroded elements (and
+  // with the elements eroded since that rebuild still in them: the rebuild is due at the next
+  // contact evaluation). The contacts are made afresh and bound to those surfaces before their
+  // history goes back, so that their records (segment, re-bind offset) refer to the same
+  // segments and the continued run re-binds exactly when the uninterrupted one does.
+  // (Format 6 states had no pending list; the surfaces were re-bound on the first cycle and the
+  // continued run went elsewhere.)
+  I.eroded_since_rebuild.clear();
+  if (any_dead && !I.contacts.empty()) {
+    for (size_t k = 0; k + 1 < s.surface_pending.size(); k += 2) {
+      const int64_t gi = s.surface_pending[k], e = s.surface_pending[k + 1];
+      if (gi < 0 || gi >= static_cast<int64_t>(I.groups.size()) || e < 0 || e >= I.groups[gi].n ||
+          I.groups[gi].alive[e])
+        throw RunStateError("run state refused: its list of elements eroded since the last contact surface "
+                            "rebuild names element index " + std::to_string(e) + " of group " +
+                            std::to_string(gi + 1) + ", which is not an eroded element of this run");
+      I.eroded_since_rebuild.emplace_back(static_cast<int32_t>(gi), e);
+    }
+    for (const auto& [gi, e] : I.eroded_since_rebuild) I.groups[gi].alive[e] = 1;
+    for (auto& c : I.contacts) c.contact = c.factory->create(c.cfg);
+    const auto pending = I.eroded_since_rebuild;
+    I.rebuild_surfaces();  // clears eroded_since_rebuild
+    I.eroded_since_rebuild = pending;
+    for (const auto& [gi, e] : I.eroded_since_rebuild) I.groups[gi].alive[e] = 0;
+    I.surfaces_dirty = !I.eroded_since_rebuild.empty();
+  } else if (!s.surface_pending.empty()) {
+    throw RunStateError("run state refused: it lists elements eroded since the last contact surface rebuild, "
+                        "but has no eroded element or this run no contact");
+  }
   std::vector<std::string> notes;
   for (size_t c = 0; c < I.contacts.size(); ++c) {
     I.contacts[c].sliding = s.contact_sliding[c];
@@ -3392,12 +3533,19 @@ std::vector<std::string> Solver::restore_state(const RunState& s) {
       notes.push_back("contact " + std::to_string(I.contacts[c].def->id) +
                       ": sleout.csv surfa_energy/surfb_energy count from the restart (total_energy goes on)");
   }
-  if (any_dead && !I.contacts.empty()) I.surfaces_dirty = true;
   I.en = s.energies;
   I.added_mass = s.added_mass;
   I.kicks_prev.clear();
   for (const auto& k : s.kicks) I.kicks_prev.push_back({k.dof, k.impulse, k.wall, k.work2});
+  // The check goes on from what it measured (scale, persistence, the growth window, a warning
+  // given); the limits are this run's (the restart's deck and command line).
   I.echeck = s.energy_check;
+  I.echeck.set_limits(I.energy_limits());
+  I.restored_row = true;
+  I.restored_next_hist = s.next_history;
+  I.energy_warning_text.clear();
+  if (I.echeck.warned())
+    I.energy_warning_text = "before the restart: " + I.energy_warning_report(-1, false);
   I.rigid.set_state(s.rigid_bodies, s.rigid_ke_mid);
   I.good = Impl::GoodState{};
   I.part_energy_prev.clear();

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,9 +24,10 @@ struct RunOptions {
   int progress = -1;            // -1 auto (terminal: live line; log: every 10 %), 0 off, 1 on
   bool write_files = true;      // false: no XDMF/CSV (tests that only look at memory)
   int64_t block_size = 128;     // elements per kernel call
-  // |energy error| (time/energy_check.h: energy made or lost relative to the largest energy
-  // the run has seen) above which the run stops; <= 0: never.
-  double energy_error_limit = 0.1;
+  // The energy check's limits (time/energy_check.h: |energy error| is energy made or lost
+  // relative to the largest energy the run has seen): stop, warning, growth; <= 0: never.
+  // Unset: the deck's *WEFT_ENERGY_CHECK, else EnergyLimits' defaults (0.1, 0.01, 0.01).
+  std::optional<double> energy_error_limit, energy_warning_limit, energy_growth_limit;
   // Global step check (Solver::run): estimate the critical step of the assembled model at the
   // first cycle and lower the element steps where they lie above it; every step_check_interval
   // cycles again (0: only at the start). Off: the element steps alone, as LS-DYNA.
@@ -82,6 +84,13 @@ struct RunResult {
   Energies energies;
   double energy_error = 0.0;      // at the last history output (signed, see energy_check.h)
   double energy_error_max = 0.0;  // largest |energy error| of the run
+  // Largest |energy error| held at two history outputs in a row (past one-output transients),
+  // and the largest rise of it over 10 rising outputs (EnergyCheck::lasting_max, growth_max).
+  double energy_error_lasting = 0.0, energy_error_growth = 0.0;
+  // The energy check's warning limit was exceeded (for 20 cycles) at some time of the run,
+  // before a restart included: what, when, and where energy was made (also in `warnings`).
+  bool energy_warning = false;
+  std::string energy_warning_text;
   int step_checks = 0;            // global step checks done
   double step_ratio_max = 0.0;    // largest min element step / critical step they found
   double step_scale = 1.0;        // factor on the element steps after the last check
