@@ -168,6 +168,11 @@ TEST(EnergyCheck, energy_made_fast_and_steadily_stops_on_growth) {
   EXPECT_FALSE(check.exceeded());
   EXPECT_GT(check.error(), 0.02);
   EXPECT_LT(check.error(), 0.04);
+  // A stop limit of 0: the check never stops the run, by growth neither.
+  weft::EnergyCheck never(1e-9, weft::EnergyLimits{0.0, 0.01, 0.01});
+  for (int k = 0; k <= 100; ++k) never.observe(making(k, 0.3), {}, 10 * k);
+  EXPECT_FALSE(never.stop());
+  EXPECT_TRUE(never.warned());
   // Growth off: only the stop limit, at 10 % for 20 cycles.
   weft::EnergyCheck no_growth(1e-9, weft::EnergyLimits{0.1, 0.01, 0.0});
   int k = 0;

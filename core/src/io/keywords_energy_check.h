@@ -9,7 +9,8 @@
 //
 // STOP: |energy error| that stops the run when it lasts kPersistCycles cycles; WARN: the same
 // for a warning; GROWTH: the rise of |error| over kGrowthOutputs rising history outputs, above
-// WARN, that stops the run. Blank: the default; 0: that criterion off. weft run's
+// WARN, that stops the run. Blank: the default; 0: that criterion off (STOP 0: the check never
+// stops the run, by growth neither). weft run's
 // --energy-error-limit, --energy-warning-limit and --energy-growth-limit override them.
 #include "io/keywords_loads.h"
 

@@ -63,7 +63,10 @@ double EnergyCheck::observe(const Energies& e, const std::vector<double>& contac
     // The oldest entry of the ring is the output kGrowthOutputs before this one.
     const double rise = a - recent_[(recent_at_ + 1) % (kGrowthOutputs + 1)];
     if (std::isfinite(rise)) growth_max_ = std::max(growth_max_, rise);
-    growing_ = growth_limit_ > 0.0 && a > std::max(warn_limit_, 0.0) && !(rise < growth_limit_) ? 1 : 0;
+    // A stop limit of 0 means the check never stops the run (tests and users that let a run
+    // blow up on purpose): the growth criterion is a stop too.
+    growing_ = limit_ > 0.0 && growth_limit_ > 0.0 && a > std::max(warn_limit_, 0.0) &&
+                       !(rise < growth_limit_) ? 1 : 0;
   }
   return error_;
 }

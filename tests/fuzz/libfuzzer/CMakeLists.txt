@@ -33,6 +33,7 @@ add_executable(weft-fuzz-reader
   ${CORE}/io/keywords_rigid.cpp
   ${CORE}/io/keywords_loads.cpp
   ${CORE}/io/keywords_output.cpp
+  ${CORE}/io/keywords_energy_check.cpp
   ${CORE}/model/validate.cpp
   ${CORE}/contact/segment_orientation.cpp
   ${CORE}/model/wall_ids.cpp
