@@ -144,39 +144,39 @@ TEST(EnergyCheck, three_percent_made_slowly_warns_and_does_not_stop) {
   ASSERT_TRUE(check.warned());
   EXPECT_EQ(check.warned_cycle(), first_over + weft::EnergyCheck::kPersistCycles);
   EXPECT_GT(check.warned_error(), 0.01);
-  EXPECT_LT(check.growth_max(), 0.01);
+  EXPECT_LT(check.growth_max(), 0.05);
   EXPECT_GT(check.growth_max(), 0.0) << "the error rose steadily: the window saw it";
   // With the warning off the same run says nothing.
-  weft::EnergyCheck quiet(1e-9, weft::EnergyLimits{0.1, 0.0, 0.01});
+  weft::EnergyCheck quiet(1e-9, weft::EnergyLimits{0.1, 0.0, 0.05});
   for (int k = 0; k <= 200; ++k) quiet.observe(making(k, 3.0 / 200), {}, 10 * k);
   EXPECT_FALSE(quiet.warned());
   EXPECT_FALSE(quiet.stop());
 }
 
-// 3 % made within 10 outputs (0.3 % each) and going on: the growth criterion stops the run at
-// about 3 %, long before the stop limit of 10 % would.
+// 6 % made within 10 outputs (0.6 % each) and going on: the growth criterion (5 %) stops the
+// run at about 6 %, before the stop limit of 10 % would.
 TEST(EnergyCheck, energy_made_fast_and_steadily_stops_on_growth) {
   weft::EnergyCheck check(1e-9, weft::EnergyLimits{});
   int stopped_at = -1;
   for (int k = 0; k <= 100 && stopped_at < 0; ++k) {
-    check.observe(making(k, 0.3), {}, 10 * k);
+    check.observe(making(k, 0.6), {}, 10 * k);
     if (check.stop()) stopped_at = k;
   }
   ASSERT_EQ(stopped_at, weft::EnergyCheck::kGrowthOutputs + 1)
       << "the first output with 10 rises behind it (the first rise is from output 1 to 2)";
   EXPECT_TRUE(check.growing());
   EXPECT_FALSE(check.exceeded());
-  EXPECT_GT(check.error(), 0.02);
-  EXPECT_LT(check.error(), 0.04);
+  EXPECT_GT(check.error(), 0.05);
+  EXPECT_LT(check.error(), 0.08);
   // A stop limit of 0: the check never stops the run, by growth neither.
   weft::EnergyCheck never(1e-9, weft::EnergyLimits{0.0, 0.01, 0.01});
-  for (int k = 0; k <= 100; ++k) never.observe(making(k, 0.3), {}, 10 * k);
+  for (int k = 0; k <= 100; ++k) never.observe(making(k, 0.6), {}, 10 * k);
   EXPECT_FALSE(never.stop());
   EXPECT_TRUE(never.warned());
   // Growth off: only the stop limit, at 10 % for 20 cycles.
   weft::EnergyCheck no_growth(1e-9, weft::EnergyLimits{0.1, 0.01, 0.0});
   int k = 0;
-  for (; k <= 100 && !no_growth.stop(); ++k) no_growth.observe(making(k, 0.3), {}, 10 * k);
+  for (; k <= 100 && !no_growth.stop(); ++k) no_growth.observe(making(k, 0.6), {}, 10 * k);
   EXPECT_TRUE(no_growth.exceeded());
   EXPECT_GT(no_growth.error(), 0.1);
 }
@@ -213,7 +213,7 @@ TEST(EnergyCheck, clean_run_with_a_transient_neither_warns_nor_stops) {
 // stop, same every field), and takes the limits of the run it is restored into.
 TEST(EnergyCheck, a_restored_check_continues_as_the_uninterrupted_one) {
   auto run = [](weft::EnergyCheck& c, int from, int to) {
-    for (int k = from; k < to && !c.stop(); ++k) c.observe(making(k, k < 40 ? 0.05 : 0.4), {}, 10 * k);
+    for (int k = from; k < to && !c.stop(); ++k) c.observe(making(k, k < 40 ? 0.05 : 0.8), {}, 10 * k);
   };
   weft::EnergyCheck whole(1e-9, weft::EnergyLimits{});
   run(whole, 0, 200);

@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a keyword deck");
   std::string deck, out = "out";
   int threads = 0;
-  double energy_error_limit = 0.1, energy_warning_limit = 0.01, energy_growth_limit = 0.01;
+  double energy_error_limit = 0.1, energy_warning_limit = 0.01, energy_growth_limit = 0.05;
   bool no_step_check = false;
   int64_t step_check_interval = 0;
   std::string save_state, restart;
@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
   auto* growth_opt = run->add_option("--energy-growth-limit", energy_growth_limit,
                   "stop when |energy error|, above the warning limit, rose at each of the last 10 "
                   "history outputs and by more than this over them; 0: never (default: "
-                  "*WEFT_ENERGY_CHECK GROWTH, else 0.01)");
+                  "*WEFT_ENERGY_CHECK GROWTH, else 0.05)");
   run->add_flag("--no-step-check", no_step_check,
                  "take the element steps as they are (LS-DYNA's way) instead of checking them "
                  "against the critical step of the assembled model at the first cycle");

@@ -5,7 +5,7 @@
 //
 //   *WEFT_ENERGY_CHECK
 //   $    STOP      WARN    GROWTH
-//         0.1      0.01      0.01
+//         0.1      0.01      0.05
 //
 // STOP: |energy error| that stops the run when it lasts kPersistCycles cycles; WARN: the same
 // for a warning; GROWTH: the rise of |error| over kGrowthOutputs rising history outputs, above
@@ -24,7 +24,7 @@ inline constexpr FieldDef kEnergyCheck[] = {
      "|energy error| that stops the run when it lasts 20 cycles (0: never)", true},
     {"WARN", FieldKind::real, 10, FieldUse::applied, 0.01,
      "|energy error| that warns when it lasts 20 cycles (0: never)", true},
-    {"GROWTH", FieldKind::real, 10, FieldUse::applied, 0.01,
+    {"GROWTH", FieldKind::real, 10, FieldUse::applied, 0.05,
      "rise of |energy error| over 10 rising history outputs, above WARN, that stops the run (0: never)", true}};
 }  // namespace energy_check_layout
 

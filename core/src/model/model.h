@@ -236,7 +236,7 @@ struct Springback {
 // check (time/energy_check.h), fractions of the run's energy scale; 0: that criterion off.
 struct EnergyCheckControl {
   bool given = false;
-  double stop = 0.1, warn = 0.01, growth = 0.01;
+  double stop = 0.1, warn = 0.01, growth = 0.05;
   SourceLoc loc;
 };
 

@@ -2571,7 +2571,11 @@ RunResult Solver::run() {
     for (size_t c = 0; c < I.contacts.size(); ++c) sliding[c] = I.contacts[c].sliding;
     // The first row of a restored run is not an output of the uninterrupted run: measured, not
     // taken by the check (EnergyCheck::peek).
-    const bool own_row = I.restored_row && I.t < I.restored_next_hist * (1 - 1e-12);
+    // Only the regular outputs (at the history interval) feed the check: a row forced by the
+    // end of a run, or the first row of a restarted one, is measured but not taken, so that a
+    // run stopped, saved and restarted judges at the same outputs as the uninterrupted one.
+    const double due_at = I.restored_row ? I.restored_next_hist : I.next_hist;
+    const bool own_row = I.t < due_at * (1 - 1e-12);
     res.energy_error = own_row ? I.echeck.peek(e, sliding) : I.echeck.observe(e, sliding, I.cycle);
     I.restored_row = false;
     res.energy_error_max = I.echeck.max_abs_error();
