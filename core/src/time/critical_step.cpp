@@ -54,8 +54,9 @@ TopPair lanczos_top(const Normalised& op, double tau, Eigen::VectorXd z0,
   TopPair best;
   const int64_t n = op.n();
   const int m = static_cast<int>(std::min<int64_t>(std::max(2, o.lanczos_steps), n));
+  // One basis for all restarts: each run sets a column before it reads it.
+  Eigen::MatrixXd q(n, m + 1);
   for (int restart = 0; restart <= o.restarts; ++restart) {
-    Eigen::MatrixXd q(n, m + 1);
     Eigen::VectorXd alpha(m), beta(m);
     q.col(0) = z0.normalized();
     int k = 0;
@@ -137,6 +138,10 @@ CriticalStep estimate_critical_step(const LinearisedModel& lm, double dt_start,
   r.converged = kp.converged && cp.converged;
   r.residual = std::max(kp.residual, cp.residual);
 
+  if (o.locate_if && !o.locate_if(r.dt_critical, r.residual, dt_start)) {
+    r.iterations = op.applications;
+    return r;
+  }
   // Where the mode lives: the element with the largest part of u.K u, the node with the
   // largest part of the kinetic energy (z = M^1/2 u, so z_k^2 is that share).
   std::vector<double> share(lm.n_elements, 0.0);

@@ -36,6 +36,7 @@
 #include "time/energy_check.h"
 #include "time/force_gather.h"
 #include "time/run_state.h"
+#include "time/step_min.h"
 #include "time/wall_forces.h"
 #include "model/wall_ids.h"
 #include "weft/plugin.h"
@@ -164,6 +165,9 @@ struct Solver::Impl {
   std::vector<ContactRun> contacts;
   std::vector<std::string> run_warnings;  // warnings of the run itself (RunResult::warnings)
   std::vector<double> f_con;           // contact forces of this cycle [3n]
+  // f_ext has held only the zeros of its setup so far (body_forces never wrote it), and f_con
+  // does while there are no contacts: update_velocities then reads neither.
+  bool f_ext_written = false;
   double contact_dt = std::numeric_limits<double>::infinity();
   int64_t contact_dt_id = 0;
   bool surfaces_dirty = false;         // an element eroded: rebuild contact surfaces
@@ -1064,6 +1068,18 @@ double Solver::Impl::pick_dt(std::string& why) {
   int64_t who = 0;
   for (auto& g : groups) {
     if (g.minfo.rigid) continue;  // rigid elements set no step (as LS-DYNA)
+    if (!(dt_ms_target > 0.0) && !(g.erode_on_dt && dtmin_factor > 0.0 && dt_initial > 0.0)) {
+      // Nothing below can change an element: the same pair by one read-only pass.
+      const StepMin gm = group_step_min(g.stable_dt.data(), g.mass_scale.data(), g.alive.data(),
+                                        g.ids.data(), step_scale, g.n);
+      if (gm.dt < dmin) {
+        dmin = gm.dt;
+        who = gm.id;
+      } else if (gm.dt == dmin && gm.id < who) {
+        who = gm.id;
+      }
+      continue;
+    }
     for (int64_t e = 0; e < g.n; ++e) {
       if (!g.alive[e]) continue;
       // step_scale < 1 where the global check found the element steps above the critical step.
@@ -1208,7 +1224,22 @@ void Solver::Impl::update_velocities(double dt_avg, bool want_ke) {
   const bool damped = damp[0] > 0.0 || damp[1] > 0.0 || damp[2] > 0.0;
   if (damped && v_damp.size() != v.size()) v_damp.assign(v.size(), 0.0);
   if (damped) v_damp = v;
-  if (!ties && !damped) {
+  if (!ties && !damped && !f_ext_written && contacts.empty()) {
+    // As the next loop where f_ext and f_con are all +0: f_ext[j] + f_con[j] is +0, so the
+    // same operations on the same values, without two of the six arrays' memory traffic.
+#pragma omp parallel for schedule(static)
+    for (int64_t i = 0; i < nn; ++i) {
+      const double mi = m[i];
+      const double inv_m = mi > 0.0 ? 1.0 / mi : 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const int64_t j = 3 * i + k;
+        const double aj = (0.0 - f_int[j] + 0.0) * inv_m;
+        const double vj = v[j] + dt_avg * aj;
+        a[j] = aj;
+        v[j] = fixed[j] ? 0.0 : vj;
+      }
+    }
+  } else if (!ties && !damped) {
     // The common case without the per-dof tests of the general loop below: the same
     // expressions (the "+ 0.0" of the absent tie force included, so a -0 sum turns +0 as
     // there), a held dof set by a select.
@@ -2064,6 +2095,7 @@ Status Solver::Impl::contact_forces(std::string& why) {
 // SF = 9.81 on *LOAD_BODY_Z is gravity pulling towards -z.
 void Solver::Impl::body_forces() {
   if (body_loads.empty() && !loads.has_forces()) return;
+  f_ext_written = true;
   std::fill(f_ext.begin(), f_ext.end(), 0.0);
   for (const auto& bl : body_loads) {
     const double acc = bl.sf * bl.curve->eval(t);
@@ -2667,14 +2699,23 @@ RunResult Solver::run() {
     co.fixed_point_tolerance = 1e-3;
     co.fixed_point_steps = 6;
     co.accept_ratio = kStepMargin;
+    // The top Ritz value converges from below: lambda_max <= theta (1 + relative residual).
+    const auto scale_of = [](double dt_critical, double residual, double dt_element) {
+      const double dt_safe = dt_critical / std::sqrt(1.0 + residual);
+      const double ratio = dt_element / dt_safe;
+      return std::pair{ratio, std::min(1.0, kStepMargin / ratio)};
+    };
+    // The mode's element is named only by the note below (one operator application saved
+    // where it is not printed). dt_start is the element step dt_element.
+    co.locate_if = [&](double dt_critical, double residual, double dt_start) {
+      return !step_note_printed && I.opt.progress != 0 && dt_critical > 0.0 && dt_start > 0.0 &&
+             std::isfinite(dt_start) && scale_of(dt_critical, residual, dt_start).second < 1.0;
+    };
     CriticalStep c = critical_step(co);
     ++res.step_checks;
     if (!(c.dt_critical > 0.0) || !(c.dt_element > 0.0) || !std::isfinite(c.dt_element)) return false;
-    // The top Ritz value converges from below: lambda_max <= theta (1 + relative residual).
-    const double dt_safe = c.dt_critical / std::sqrt(1.0 + c.residual);
-    const double ratio = c.dt_element / dt_safe;
+    const auto [ratio, scale] = scale_of(c.dt_critical, c.residual, c.dt_element);
     res.step_ratio_max = std::max(res.step_ratio_max, ratio);
-    const double scale = std::min(1.0, kStepMargin / ratio);
     const bool changed = scale != I.step_scale;
     I.step_scale = scale;
     res.step_scale = scale;
@@ -2986,8 +3027,12 @@ CriticalStep Solver::critical_step(const CriticalStepOptions& o) const {
   const double amp = o.perturbation * (std::isfinite(lmin) ? lmin : 1.0);
 
   struct Work {
-    std::vector<double> x, v, w, force, moment, fnode[2], mnode[2];
-    std::vector<std::vector<double>> stress, mat_state, elem_state, sdt, ie, hge, scratch;
+    std::vector<double> x, v, w, force, moment, fnode[2], mnode[2], u, d;
+    // stress, mat_state, elem_state: one block's copy of the reference state (the kernel's
+    // in-place update lands there), made just before that block's kernel call, so the copy
+    // and the kernel's reads of it stay in cache instead of a whole-array copy per pass.
+    std::vector<double> stress, mat_state, elem_state;
+    std::vector<std::vector<double>> sdt, ie, hge, scratch;
     std::vector<std::vector<uint8_t>> alive;
     bool alive_changed = true;  // a perturbed state eroded an element: restore alive
   };
@@ -2995,18 +3040,16 @@ CriticalStep Solver::critical_step(const CriticalStepOptions& o) const {
   w->force.assign(I.elem_force.size(), 0.0);
   w->moment.assign(I.elem_moment.size(), 0.0);
   const size_t ng = I.groups.size();
-  for (auto* vv : {&w->stress, &w->mat_state, &w->elem_state, &w->sdt, &w->ie, &w->hge,
-                   &w->scratch})
-    vv->resize(ng);
+  for (auto* vv : {&w->sdt, &w->ie, &w->hge, &w->scratch}) vv->resize(ng);
   w->alive.resize(ng);
   auto share_ok = std::make_shared<bool>(true);
 
   // Element forces at x = x_ref + d, v = d / tau from the reference element state.
   auto forces = [&I, w, share_ok](const std::vector<double>& d, double tau) {
-    w->x = I.x;
-    w->v.assign(3 * I.nn, 0.0);
+    w->x.resize(3 * I.nn);
+    w->v.resize(3 * I.nn);
     for (int64_t j = 0; j < 3 * I.nn; ++j) {
-      w->x[j] += d[j];
+      w->x[j] = I.x[j] + d[j];
       w->v[j] = d[j] / tau;
     }
     // Rotations: rate-form elements see only the angular velocity (rotation / tau).
@@ -3024,9 +3067,6 @@ CriticalStep Solver::critical_step(const CriticalStepOptions& o) const {
       // sums nobody reads. alive only changes where a perturbation erodes an element (the
       // figures are then flagged below): restored after such a change only. No zeroed
       // scratch either: kernels write it before they read it (element.h), as in the cycle.
-      w->stress[gi] = g.stress;
-      w->mat_state[gi] = g.mat_state;
-      w->elem_state[gi] = g.elem_state;
       if (w->ie[gi].size() != g.ie.size()) w->ie[gi] = g.ie;
       if (w->hge[gi].size() != g.hge.size()) w->hge[gi] = g.hge;
       if (restore_alive || w->alive[gi].size() != g.alive.size()) w->alive[gi] = g.alive;
@@ -3048,9 +3088,17 @@ CriticalStep Solver::critical_step(const CriticalStepOptions& o) const {
         b.dt = tau;
         b.force = w->force.data() + g.force_offset + s * g.npe * 3;
         if (g.traits.rotational_dofs) b.moment = w->moment.data() + g.force_offset + s * g.npe * 3;
-        b.stress = w->stress[gi].data() + s * 6;
-        b.mat_state = w->mat_state[gi].data() + s * g.minfo.state_size;
-        b.elem_state = w->elem_state[gi].data() + s * g.traits.state_size;
+        // The block's reference state (see Work).
+        const auto slice = [](const std::vector<double>& from, int64_t at, int64_t len,
+                              std::vector<double>& to) {
+          to.resize(static_cast<size_t>(std::max<int64_t>(len, 1)));
+          std::copy(from.begin() + at, from.begin() + at + len, to.begin());
+          return to.data();
+        };
+        b.stress = slice(g.stress, s * 6, c * 6, w->stress);
+        b.mat_state = slice(g.mat_state, s * g.minfo.state_size, c * g.minfo.state_size, w->mat_state);
+        b.elem_state =
+            slice(g.elem_state, s * g.traits.state_size, c * g.traits.state_size, w->elem_state);
         b.alive = w->alive[gi].data() + s;
         b.stable_dt = w->sdt[gi].data() + s;
         b.internal_energy = w->ie[gi].data() + s;
@@ -3071,7 +3119,8 @@ CriticalStep Solver::critical_step(const CriticalStepOptions& o) const {
 
   lm.apply = [&I, w, forces, amp](const std::vector<double>& u_free, double tau,
                                   std::vector<double>& y, std::vector<double>* share) {
-    std::vector<double> u = u_free;
+    std::vector<double>& u = w->u;  // kept between applications: no allocation per call
+    u = u_free;
     for (const auto& t : I.tied) {
       if (t.released) continue;
       for (int k = 0; k < 3; ++k) {
@@ -3086,7 +3135,8 @@ CriticalStep Solver::critical_step(const CriticalStepOptions& o) const {
     if (share) share->assign(share->size(), 0.0);
     if (!(umax > 0.0)) return;
     const double s = amp / umax;
-    std::vector<double> d(u.size());
+    std::vector<double>& d = w->d;
+    d.resize(u.size());
     std::vector<double> fe_plus, me_plus;
     for (int pass = 0; pass < 2; ++pass) {
       const double sg = pass == 0 ? 1.0 : -1.0;
