@@ -1,5 +1,7 @@
 #include "time/critical_step.h"
 
+#include "time/critical_step_locate.h"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -98,6 +100,11 @@ TopPair lanczos_top(const Normalised& op, double tau, Eigen::VectorXd z0,
 
 CriticalStep estimate_critical_step(const LinearisedModel& lm, double dt_start,
                                     const CriticalStepOptions& o) {
+  return estimate_critical_step(lm, dt_start, o, LocateIf{});
+}
+
+CriticalStep estimate_critical_step(const LinearisedModel& lm, double dt_start,
+                                    const CriticalStepOptions& o, const LocateIf& locate_if) {
   CriticalStep r;
   Normalised op(lm);
   r.free_dofs = op.n();
@@ -138,7 +145,7 @@ CriticalStep estimate_critical_step(const LinearisedModel& lm, double dt_start,
   r.converged = kp.converged && cp.converged;
   r.residual = std::max(kp.residual, cp.residual);
 
-  if (o.locate_if && !o.locate_if(r.dt_critical, r.residual, dt_start)) {
+  if (locate_if && !locate_if(r.dt_critical, r.residual, dt_start)) {
     r.iterations = op.applications;
     return r;
   }

@@ -45,11 +45,6 @@ struct CriticalStepOptions {
   // (a one-step call, then a fixed-point call whose first run repeated the first call's,
   // bit for bit, from the same seed): the same figures at half the operator applications.
   double accept_ratio = 0.0;
-  // Where the mode lives (element_id, element_part, element_share, node_id) costs one more
-  // operator application: when set, it is found only where locate_if(dt_critical, residual,
-  // dt_start) says so (the run's check names the element only in the note it prints when it
-  // scales the steps); the other figures are the same either way.
-  std::function<bool(double dt_critical, double residual, double dt_start)> locate_if;
 };
 
 struct CriticalStep {

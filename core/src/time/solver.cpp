@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <ctime>
 #include <cstdio>
 #include <filesystem>
@@ -33,6 +34,7 @@
 #include "plugin/loader.h"
 #include "time/applied_loads.h"
 #include "time/boundary_checks.h"
+#include "time/critical_step_locate.h"
 #include "time/energy_check.h"
 #include "time/force_gather.h"
 #include "time/run_state.h"
@@ -262,6 +264,8 @@ struct Solver::Impl {
   // Phase wall times of run() (RunResult::timing); compute_forces adds elements and assembly.
   RunResult::Timing timing;
   void memory_use(double& per_node, double& per_element, double& good_per_element) const;
+  // Solver::critical_step, with the mode located only where locate_if says so.
+  CriticalStep critical_step(const CriticalStepOptions& o, const LocateIf& locate_if);
 
   Impl(const Model& mdl, std::shared_ptr<const Registry> reg, RunOptions o)
       : model(mdl), registry(std::move(reg)), opt(std::move(o)) {}
@@ -1038,9 +1042,11 @@ Status Solver::Impl::compute_forces(std::string& why) {
   }
   const auto t_assembly = std::chrono::steady_clock::now();
   timing.elements += std::chrono::duration<double>(t_assembly - t_kernels).count();
-  // Erosion bookkeeping (material failure): energy moves to the eroded account.
+  // Erosion bookkeeping (material failure): energy moves to the eroded account. A group whose
+  // alive flags this cycle left as they were (one memcmp, the common case) is skipped whole.
   for (auto& g : groups)
-    for (int64_t e = 0; e < g.n; ++e)
+    for (int64_t e = g.n == 0 || std::memcmp(g.was_alive.data(), g.alive.data(), g.n) == 0 ? g.n : 0;
+         e < g.n; ++e)
       if (g.was_alive[e] && !g.alive[e]) {
         if (g.inverted[e]) {
           g.inverted[e] = 0;  // a restored state may bring the element back
@@ -2707,11 +2713,11 @@ RunResult Solver::run() {
     };
     // The mode's element is named only by the note below (one operator application saved
     // where it is not printed). dt_start is the element step dt_element.
-    co.locate_if = [&](double dt_critical, double residual, double dt_start) {
+    const LocateIf locate_if = [&](double dt_critical, double residual, double dt_start) {
       return !step_note_printed && I.opt.progress != 0 && dt_critical > 0.0 && dt_start > 0.0 &&
              std::isfinite(dt_start) && scale_of(dt_critical, residual, dt_start).second < 1.0;
     };
-    CriticalStep c = critical_step(co);
+    CriticalStep c = I.critical_step(co, locate_if);
     ++res.step_checks;
     if (!(c.dt_critical > 0.0) || !(c.dt_element > 0.0) || !std::isfinite(c.dt_element)) return false;
     const auto [ratio, scale] = scale_of(c.dt_critical, c.residual, c.dt_element);
@@ -2982,7 +2988,11 @@ RunResult Solver::run() {
 // Critical step (time/critical_step.h). The kernels run on copies of every persistent element
 // array, so stresses, histories, stored hourglass forces and energies stay as they were.
 CriticalStep Solver::critical_step(const CriticalStepOptions& o) const {
-  Impl& I = *impl_;
+  return impl_->critical_step(o, LocateIf{});
+}
+
+CriticalStep Solver::Impl::critical_step(const CriticalStepOptions& o, const LocateIf& locate_if) {
+  Impl& I = *this;
   LinearisedModel lm;
   // With rotational dofs (bending shells) the rotations follow the translations: dofs
   // [3n, 6n) are the nodal rotations with the rotary inertia as mass, node_ids repeated.
@@ -3205,7 +3215,7 @@ CriticalStep Solver::critical_step(const CriticalStepOptions& o) const {
       }
     }
   }
-  CriticalStep r = estimate_critical_step(lm, dt_el, o);
+  CriticalStep r = estimate_critical_step(lm, dt_el, o, locate_if);
   r.dt_element = dt_el;
   r.tssfac = I.tssfac;
   r.dt_taken = I.tssfac * dt_el;
