@@ -1,5 +1,7 @@
 #include "time/critical_step.h"
 
+#include "time/critical_step_locate.h"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -54,8 +56,9 @@ TopPair lanczos_top(const Normalised& op, double tau, Eigen::VectorXd z0,
   TopPair best;
   const int64_t n = op.n();
   const int m = static_cast<int>(std::min<int64_t>(std::max(2, o.lanczos_steps), n));
+  // One basis for all restarts: each run sets a column before it reads it.
+  Eigen::MatrixXd q(n, m + 1);
   for (int restart = 0; restart <= o.restarts; ++restart) {
-    Eigen::MatrixXd q(n, m + 1);
     Eigen::VectorXd alpha(m), beta(m);
     q.col(0) = z0.normalized();
     int k = 0;
@@ -97,6 +100,11 @@ TopPair lanczos_top(const Normalised& op, double tau, Eigen::VectorXd z0,
 
 CriticalStep estimate_critical_step(const LinearisedModel& lm, double dt_start,
                                     const CriticalStepOptions& o) {
+  return estimate_critical_step(lm, dt_start, o, LocateIf{});
+}
+
+CriticalStep estimate_critical_step(const LinearisedModel& lm, double dt_start,
+                                    const CriticalStepOptions& o, const LocateIf& locate_if) {
   CriticalStep r;
   Normalised op(lm);
   r.free_dofs = op.n();
@@ -137,6 +145,10 @@ CriticalStep estimate_critical_step(const LinearisedModel& lm, double dt_start,
   r.converged = kp.converged && cp.converged;
   r.residual = std::max(kp.residual, cp.residual);
 
+  if (locate_if && !locate_if(r.dt_critical, r.residual, dt_start)) {
+    r.iterations = op.applications;
+    return r;
+  }
   // Where the mode lives: the element with the largest part of u.K u, the node with the
   // largest part of the kinetic energy (z = M^1/2 u, so z_k^2 is that share).
   std::vector<double> share(lm.n_elements, 0.0);
