@@ -76,6 +76,15 @@ struct ElementBlock {
   /// mat_state, elem_state, energies): the core may then delete that element (*CONTROL_SOLID
   /// PSFAIL) and call the kernel again on the same block.
   int32_t bad_index = -1;
+  /// in: true when the core reads this call's stable_dt only through minima (the cycle's step,
+  /// its controlling element, per-part minima): no DT2MS mass scaling and no ERODE on the
+  /// step. A kernel may then write, for an element that provably cannot set the block's
+  /// minimum, a lower bound of its step instead of the step, as long as that bound, times
+  /// sqrt(mass_scale), is strictly above the block's smallest such scaled step (so the
+  /// minimum, the element that attains it and every tie are exactly those of all-exact
+  /// steps). false (the default, and wherever single steps matter): every live element's
+  /// exact step.
+  bool step_min_only = false;
 };
 
 /// Data for the one-time initialisation of a block.

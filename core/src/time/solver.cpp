@@ -377,6 +377,10 @@ ElementBlock Solver::Impl::block_view(Group& g, int64_t s, int64_t c, double* sc
   b.scratch = scratch;
   b.mass_scale = g.mass_scale.data() + s;
   b.material = g.material.get();
+  // pick_dt reads single element steps for DT2MS (mass where the step is below the target)
+  // and ERODE (deletion where it collapses); without those it takes only minima, and a
+  // kernel may skip the exact step of elements that cannot be the minimum (element.h).
+  b.step_min_only = !(dt_ms_target > 0.0) && !(g.erode_on_dt && dtmin_factor > 0.0);
   return b;
 }
 

@@ -137,7 +137,9 @@ constexpr int kScTrD = 9;       // trace of D at mid-step [1/time]
 constexpr int kScVh = 10;       // mid-step volume
 constexpr int kScVn = 11;       // volume at x^n
 constexpr int kScB = 12;        // 24: dV/dx_a at x^n, component-major b[i*8 + a]
-constexpr int kScGeo = 36;
+constexpr int kScLo = 36;       // lower bound of the stable step (ElementBlock::step_min_only)
+constexpr int kScHi = 37;       // upper bound of the stable step
+constexpr int kScGeo = 38;
 // Then the x^n and v of every full pack as the strain pass gathered them, pack-major (48 packs
 // a pack of elements: 48 doubles an element) at a 32-byte boundary (the 49th double an element
 // is room for the alignment), for the force pass to read instead of gathering them again.
@@ -438,9 +440,11 @@ inline StepSums<double> lane_sums(const StepSums<P>& s, int l) {
 }
 
 /// StepSums of the element(s) at x (component-major) with volume gradient bn; gam (the
-/// hourglass vectors) nullptr: no hourglass control, only amax2.
+/// hourglass vectors) nullptr: no hourglass control, only amax2. coupling false: sx, sb (only
+/// the exact step's coupling cosine reads them) are left unset.
 template <class T>
-inline void step_sums(const T* x, const T* bn, const T (*gam)[8], StepSums<T>& out) {
+inline void step_sums(const T* x, const T* bn, const T (*gam)[8], StepSums<T>& out,
+                      bool coupling = true) {
   // One square root for the six faces (in the finish): sqrt is monotone and correctly
   // rounded, so the root of the largest square is the largest root, to the bit.
   T amax2 = 0.0;
@@ -468,6 +472,7 @@ inline void step_sums(const T* x, const T* bn, const T (*gam)[8], StepSums<T>& o
   T b2 = 0.0;
   for (int k = 0; k < 24; ++k) b2 += bn[k] * bn[k];
   out.b2 = b2;
+  if (!coupling) return;
   T xc[3][8];
   for (int i = 0; i < 3; ++i) {
     T m = 0.0;
@@ -642,6 +647,10 @@ class Hex8 final : public weft::Element {
     const char* isa = std::getenv("WEFT_HEX8_ISA");
     avx2_ = __builtin_cpu_supports("avx2") && !(isa && std::string(isa) == "sse2");
 #endif
+    if (const char* hook = std::getenv("WEFT_HEX8_STEP_BOUND")) {
+      if (std::string(hook) == "lower") step_bound_hook_ = 1;
+      if (std::string(hook) == "upper") step_bound_hook_ = 2;
+    }
   }
 
   ElementTraits traits() const override {
@@ -809,6 +818,12 @@ class Hex8 final : public weft::Element {
     for (int32_t e0 = 0; e0 < n; e0 += kLanes)
       force_pack<kLanes>(b, e0, std::min<int32_t>(kLanes, n - e0), alive, deps, sig_old, snd, geo,
                          xv);
+
+    // Pass 4 (step_min_only): pass 3 wrote bounds of the steps; the exact step only where an
+    // element's lower bound does not clear the block's smallest upper bound. deps is free now
+    // (pass 3 was its last reader): it holds the list of those elements.
+    if (step_bounds_mode(b))
+      exact_steps_where_needed<kLanes>(b, alive, snd, geo, reinterpret_cast<int32_t*>(deps));
     return Status::ok;
   }
 
@@ -906,7 +921,7 @@ class Hex8 final : public weft::Element {
   template <int W>
   [[gnu::flatten, gnu::always_inline]] inline void force_pack(ElementBlock& b, int32_t e0, int32_t m, const uint8_t* alive,
                   const double* deps, const double* sig_old, const double* snd,
-                  const double* geo, const weft_hex8::Pack<W>* xv) const {
+                  double* geo, const weft_hex8::Pack<W>* xv) const {
     using P = weft_hex8::Pack<W>;
     const double dt = b.dt;
     const bool hg = qm_ > 0.0;
@@ -930,10 +945,13 @@ class Hex8 final : public weft::Element {
     // x^n's hourglass vectors serve both the hourglass forces and the step.
     P gam[4][8], qdot[3][4];
     StepSums<P> sums;
+    // Bounds only (step_bounds()): the exact steps come in pass 4, for the elements that need
+    // them; the coupling sums are the exact step's alone.
+    const bool bounds = step_bounds_mode(b);
     if (hg) {
       hourglass_vectors(x, bn, vn, gam);
       hourglass_rates(v, gam, qdot);
-      step_sums(x, bn, gam, sums);
+      step_sums(x, bn, gam, sums, !bounds);
     } else {
       step_sums<P>(x, bn, nullptr, sums);
     }
@@ -1038,13 +1056,24 @@ class Hex8 final : public weft::Element {
         starts[l] = stable_step_start(lane_sums(sums, l), bne, vne, c, trd, lv);
       }
     }
-    if (pack_start) stable_step_start_pack<W>(sums, pvn, pc, ptrd, plv, live, starts);
-    // The steps' Newton iterations side by side (a dead or spare lane: done, its value unused).
-    double dts[W];
-    for (int l = m; l < W; ++l) starts[l] = starts[0];
-    stable_step_newton<W>(starts, dts);
-    for (int l = 0; l < m; ++l)
-      if (alive[e0 + l]) b.stable_dt[e0 + l] = dts[l];
+    if (bounds) {
+      P lo, hi;
+      step_bounds_pack<W>(sums, pvn, pc, ptrd, plv, lo, hi);
+      for (int l = 0; l < m; ++l)
+        if (live[l]) {
+          double* gs = geo + kScGeo * (e0 + l);
+          gs[kScLo] = lo[l];
+          gs[kScHi] = hi[l];
+        }
+    } else {
+      if (pack_start) stable_step_start_pack<W>(sums, pvn, pc, ptrd, plv, live, starts);
+      // The steps' Newton iterations side by side (a dead or spare lane: done, its value unused).
+      double dts[W];
+      for (int l = m; l < W; ++l) starts[l] = starts[0];
+      stable_step_newton<W>(starts, dts);
+      for (int l = 0; l < m; ++l)
+        if (alive[e0 + l]) b.stable_dt[e0 + l] = dts[l];
+    }
     if (!hg) return;
     // Hourglass nodal forces res . gamma: the 24 sums over the modes side by side, each in
     // mode order.
@@ -1632,8 +1661,48 @@ class Hex8 final : public weft::Element {
                               const bool* live, StepStart* out) const {
     using P = weft_hex8::Pack<W>;
     using weft_hex8::vsqrt;
+    P w1, wh, ca, cc;
+    step_rates_pack<W>(sums, vn, c, trd, lvis, w1, wh, ca, cc);
+    P cos2 = 0.0;
+    if (!sr_ && qm_ > 0.0) cos2 = hourglass_coupling_cos2_pack<W>(sums.sx, sums.sb, vn);
+    auto combo = [&cos2](const P& a, const P& h) {
+      return 0.5 * (a + h) + vsqrt(0.25 * (a - h) * (a - h) + a * h * cos2);
+    };
+    const P dt0 = 2.0 / vsqrt(combo(w1, wh));
+    const P s = 0.5 * vsqrt(combo(w1 + ca / dt0, wh + cc / dt0));
+    for (int l = 0; l < W; ++l) {
+      if (!live[l]) continue;
+      StepStart& o = out[l];
+      o = StepStart{};
+      o.done = true;
+      o.dt = std::numeric_limits<double>::infinity();
+      if (!(c[l] > 0.0) || !(vn[l] > 0.0)) continue;
+      o.dt = dt0[l];
+      if ((ca[l] == 0.0 && cc[l] == 0.0) || !(dt0[l] > 0.0) || !std::isfinite(dt0[l])) continue;
+      o.done = false;
+      o.w1 = w1[l];
+      o.wh = wh[l];
+      o.ca = ca[l];
+      o.cc = cc[l];
+      o.cos2 = cos2[l];
+      o.dt0 = dt0[l];
+      o.s = s[l];
+    }
+  }
+
+  /// The parts of stable_step_start_pack() that do not need the coupling cosine: the
+  /// constant-stress frequency^2 w1, the hourglass one wh (stiffness) or its viscous rate cc,
+  /// and the bulk-viscosity rate ca (lambda(s) = combo(w1 + ca s, wh + cc s), s = 1/dt).
+  template <int W>
+  void step_rates_pack(const StepSums<weft_hex8::Pack<W>>& sums, const weft_hex8::Pack<W>& vn,
+                       const weft_hex8::Pack<W>& c, const weft_hex8::Pack<W>& trd,
+                       const weft_hex8::Pack<W>& lvis, weft_hex8::Pack<W>& w1,
+                       weft_hex8::Pack<W>& wh, weft_hex8::Pack<W>& ca,
+                       weft_hex8::Pack<W>& cc) const {
+    using P = weft_hex8::Pack<W>;
+    using weft_hex8::vsqrt;
     const P amax = 0.5 * vsqrt(sums.amax2);
-    const P w1 = 4.0 * c * c * amax * amax / (vn * vn);
+    w1 = 4.0 * c * c * amax * amax / (vn * vn);
     const P leff = 2.0 * c / vsqrt(w1);
     constexpr double kQ2Ramp = 1e-6;  // stable_step_start()'s
     P comp;
@@ -1643,7 +1712,8 @@ class Hex8 final : public weft::Element {
     for (int l = 0; l < W; ++l) lin[l] = std::min(1.0, ramp[l]);
     lin = 0.5 + 0.5 * lin;
     const P xi = (lvis / leff) * (q2_ * lin + 2.0 * q1_ * q1_ * lvis * comp / c);
-    P wh = 0.0, ch = 0.0, cos2 = 0.0;
+    wh = 0.0;
+    P ch = 0.0;
     if (!sr_ && qm_ > 0.0) {
       P gram = 0.0;
       P dots[4][4];
@@ -1666,34 +1736,147 @@ class Hex8 final : public weft::Element {
         const P ah = qm_ * rho_ * c * cb / 4.0;
         ch = 2.0 * ah * gram / mnode;
       }
-      cos2 = hourglass_coupling_cos2_pack<W>(sums.sx, sums.sb, vn);
     }
-    auto combo = [&cos2](const P& a, const P& h) {
-      return 0.5 * (a + h) + vsqrt(0.25 * (a - h) * (a - h) + a * h * cos2);
-    };
     const P w1s = vsqrt(w1);
-    const P ca = 4.0 * xi * w1s, cc = ch;
-    const P dt0 = 2.0 / vsqrt(combo(w1, wh));
-    const P s = 0.5 * vsqrt(combo(w1 + ca / dt0, wh + cc / dt0));
-    for (int l = 0; l < W; ++l) {
-      if (!live[l]) continue;
-      StepStart& o = out[l];
-      o = StepStart{};
-      o.done = true;
-      o.dt = std::numeric_limits<double>::infinity();
-      if (!(c[l] > 0.0) || !(vn[l] > 0.0)) continue;
-      o.dt = dt0[l];
-      if ((ca[l] == 0.0 && cc[l] == 0.0) || !(dt0[l] > 0.0) || !std::isfinite(dt0[l])) continue;
-      o.done = false;
-      o.w1 = w1[l];
-      o.wh = wh[l];
-      o.ca = ca[l];
-      o.cc = cc[l];
-      o.cos2 = cos2[l];
-      o.dt0 = dt0[l];
-      o.s = s[l];
-    }
+    ca = 4.0 * xi * w1s;
+    cc = ch;
   }
+
+  /// Lower and upper bounds lo <= dt <= hi of the exact step (stable_step_start() and
+  /// stable_step_newton()) from what the step needs but its coupling cosine.
+  /// Why they hold. The exact step is 1/s*, s* > 0 the root of 4 s^2 = lambda(s) with
+  /// lambda(s) = combo(a(s), h(s)), a = w1 + ca s, h = wh + cc s (all >= 0) and
+  ///   combo(a, h) = (a + h)/2 + sqrt((a - h)^2/4 + a h cos2),  0 <= cos2 <= 1.
+  /// (i) max(a, h) <= combo(a, h) <= a + h: at cos2 = 0 the root is |a - h|/2, at cos2 = 1 it
+  /// is (a + h)/2, and combo grows with cos2.
+  /// (ii) combo is the largest eigenvalue of a P_A + h P_B (P projectors, stable_step_start()),
+  /// so it is positively homogeneous of degree 1 and non-decreasing in a and h; then
+  /// lambda(s)/s = combo(w1/s + ca, wh/s + cc) does not grow with s and lambda(s)/s^2
+  /// strictly falls: 4 s^2 = lambda(s) has exactly one positive root, and s < s* exactly
+  /// where 4 s^2 < lambda(s). The same holds for the bracketing functions of (i), which are of
+  /// the same kind (a + h; max(a, h), whose root is the larger of the roots of a and of h).
+  /// (iii) A function above lambda everywhere has its root at or above s*, one below at or
+  /// below it: s_hi = root of 4 s^2 = (w1 + wh) + (ca + cc) s, s_lo = max(root of 4 s^2 = w1 +
+  /// ca s, root of 4 s^2 = wh + cc s), each (b + sqrt(b^2 + 16 k))/8, and 1/s_hi <= dt <=
+  /// 1/s_lo. Undamped (ca = cc = 0) the exact step is 2/sqrt(combo(w1, wh)), inside the same
+  /// bracket by (i).
+  /// Rounding: the exact step comes out of Newton's method to |ds| <= 1e-15 s (or the
+  /// fixed-point iteration to 1e-14, contracting by less than 1/2), the bounds from a few
+  /// correctly rounded operations; the factors 1 -+ 1e-9 cover both by five orders. A lane
+  /// whose bounds are not finite and ordered gets [0, inf] (it always gets its exact step).
+  /// tests/plugin/test_hex8_step_bounds.cpp checks lo <= exact <= hi on random, distorted and
+  /// nearly flat elements.
+  template <int W>
+  void step_bounds_pack(const StepSums<weft_hex8::Pack<W>>& sums, const weft_hex8::Pack<W>& vn,
+                        const weft_hex8::Pack<W>& c, const weft_hex8::Pack<W>& trd,
+                        const weft_hex8::Pack<W>& lvis, weft_hex8::Pack<W>& lo,
+                        weft_hex8::Pack<W>& hi) const {
+    using P = weft_hex8::Pack<W>;
+    using weft_hex8::vsqrt;
+    P w1, wh, ca, cc;
+    step_rates_pack<W>(sums, vn, c, trd, lvis, w1, wh, ca, cc);
+    const P cs = ca + cc;
+    const P s_hi = 0.125 * (cs + vsqrt(cs * cs + 16.0 * (w1 + wh)));
+    const P s_a = 0.125 * (ca + vsqrt(ca * ca + 16.0 * w1));
+    const P s_h = 0.125 * (cc + vsqrt(cc * cc + 16.0 * wh));
+    lo = (1.0 - 1e-9) / s_hi;
+    hi = (1.0 + 1e-9) / vmax(s_a, s_h);
+    for (int l = 0; l < W; ++l)
+      if (!(lo[l] > 0.0) || !std::isfinite(lo[l]) || !(hi[l] >= lo[l])) {
+        lo[l] = 0.0;
+        hi[l] = std::numeric_limits<double>::infinity();
+      }
+  }
+
+  /// Pass 3 wrote bounds (step_bounds_pack()) into geo: here M = the block's smallest upper
+  /// bound times sqrt(mass scale) (as pick_dt() scales), and every live element whose lower
+  /// bound, scaled the same, is not strictly above M (1 + 1e-12) gets its exact step; the
+  /// others keep their lower bound. The block's smallest exact step is <= M (its element's
+  /// upper bound is), so each element at or near the minimum (ties included) is computed
+  /// exactly, and each bound written is above the minimum by more than the rounding of
+  /// pick_dt()'s product with step_scale: the block's minimum and the element attaining it are
+  /// those of all-exact steps, to the bit. list: room for b.n indices.
+  template <int W>
+  [[gnu::flatten, gnu::always_inline]] inline void exact_steps_where_needed(
+      ElementBlock& b, const uint8_t* alive, const double* snd, const double* geo,
+      int32_t* list) const {
+    const int32_t n = b.n;
+    auto scale = [&b](int32_t e) {
+      const double ms = b.mass_scale ? b.mass_scale[e] : 1.0;
+      return ms == 1.0 ? 1.0 : std::sqrt(ms);
+    };
+    double mlim = std::numeric_limits<double>::infinity();
+    for (int32_t e = 0; e < n; ++e)
+      if (alive[e]) mlim = std::min(mlim, geo[kScGeo * e + kScHi] * scale(e));
+    const double thr = mlim * (1.0 + 1e-12);
+    int32_t k = 0;
+    for (int32_t e = 0; e < n; ++e) {
+      if (!alive[e]) continue;
+      const double* gs = geo + kScGeo * e;
+      if (step_bound_hook_ != 0) {  // test hook: the bound itself everywhere
+        b.stable_dt[e] = step_bound_hook_ == 1 ? gs[kScLo] : gs[kScHi];
+        continue;
+      }
+      if (gs[kScLo] * scale(e) > thr)
+        b.stable_dt[e] = gs[kScLo];
+      else
+        list[k++] = e;
+    }
+    for (int32_t j = 0; j < k; j += W)
+      exact_step_pack<W>(b, list + j, std::min<int32_t>(W, k - j), snd, geo);
+  }
+
+  /// The exact steps of the m <= W elements ids[0 .. m-1] side by side, from the same inputs
+  /// and by the same calls as force_pack() (hourglass vectors, StepSums,
+  /// stable_step_start_pack(), stable_step_newton()): lane by lane the bits force_pack() gives
+  /// when it computes every step. Spare lanes repeat the last element (not written).
+  template <int W>
+  [[gnu::flatten, gnu::always_inline]] inline void exact_step_pack(ElementBlock& b,
+                                                                  const int32_t* ids, int32_t m,
+                                                                  const double* snd,
+                                                                  const double* geo) const {
+    using P = weft_hex8::Pack<W>;
+    P x[24], bn[24], vn, pc, ptrd, plv;
+    for (int l = 0; l < W; ++l) {
+      const int32_t e = ids[std::min<int32_t>(l, m - 1)];
+      const int32_t* conn = b.conn + e * kNpe;
+      for (int a = 0; a < kNpe; ++a) {
+        const double* xs = b.nodes.x + 3 * static_cast<int64_t>(conn[a]);
+        for (int i = 0; i < 3; ++i) x[i * 8 + a][l] = xs[i];
+      }
+      const double* gs = geo + kScGeo * e;
+      for (int k = 0; k < 24; ++k) bn[k][l] = gs[kScB + k];
+      vn[l] = gs[kScVn];
+      double c = snd[e];
+      if (!(c > 0.0) || !std::isfinite(c)) c = c0_;
+      pc[l] = c;
+      ptrd[l] = gs[kScTrD];
+      plv[l] = std::cbrt(gs[kScVn]);
+    }
+    StepSums<P> sums;
+    if (qm_ > 0.0) {
+      P gam[4][8];
+      hourglass_vectors(x, bn, vn, gam);
+      step_sums(x, bn, gam, sums);
+    } else {
+      step_sums<P>(x, bn, nullptr, sums);
+    }
+    StepStart starts[W]{};
+    bool live[W] = {};
+    for (int l = 0; l < W; ++l) {
+      starts[l].done = true;
+      live[l] = l < m;
+    }
+    stable_step_start_pack<W>(sums, vn, pc, ptrd, plv, live, starts);
+    for (int l = m; l < W; ++l) starts[l] = starts[0];
+    double dts[W];
+    stable_step_newton<W>(starts, dts);
+    for (int l = 0; l < m; ++l) b.stable_dt[ids[l]] = dts[l];
+  }
+
+  /// Bounds and pass 4 instead of every exact step (ElementBlock::step_min_only; IHQ 6 starts
+  /// its steps lane by lane in force_pack() and keeps them exact).
+  bool step_bounds_mode(const ElementBlock& b) const { return b.step_min_only && ihq_ != 6; }
 
   /// The steps of W elements from their StepStart, the Newton iterations side by side (each
   /// lane stops where its own iteration stops, so every lane has the bits of W = 1).
@@ -1772,6 +1955,9 @@ class Hex8 final : public weft::Element {
   double c0_ = 0.0;
   bool stiffness_hg_ = false;
   bool avx2_ = false;  // the CPU runs AVX2: ELFORM 1 through forces_avx2()
+  // WEFT_HEX8_STEP_BOUND=lower|upper (tests only): with step_min_only every live element
+  // gets that bound instead of its step (tests/plugin/test_hex8_step_bounds.cpp).
+  int step_bound_hook_ = 0;
 };
 
 }  // namespace
