@@ -137,9 +137,7 @@ constexpr int kScTrD = 9;       // trace of D at mid-step [1/time]
 constexpr int kScVh = 10;       // mid-step volume
 constexpr int kScVn = 11;       // volume at x^n
 constexpr int kScB = 12;        // 24: dV/dx_a at x^n, component-major b[i*8 + a]
-constexpr int kScLo = 36;       // lower bound of the stable step (ElementBlock::step_min_only)
-constexpr int kScHi = 37;       // upper bound of the stable step
-constexpr int kScGeo = 38;
+constexpr int kScGeo = 36;
 // Then the x^n and v of every full pack as the strain pass gathered them, pack-major (48 packs
 // a pack of elements: 48 doubles an element) at a 32-byte boundary (the 49th double an element
 // is room for the alignment), for the force pass to read instead of gathering them again.
@@ -748,10 +746,19 @@ class Hex8 final : public weft::Element {
 
   Status internal_forces(ElementBlock& b) const override {
     if (sr_) return internal_forces_sr(b);
+    // Pass 4 (the exact steps where needed) is a call of its own: inlined into the flattened
+    // force kernel it grew that function past GCC's inlining limits and slowed the kernel by
+    // about 10 % (Taylor bar with all-exact steps; bench/results/hexdt26.md).
 #if WEFT_HEX8_AVX2
-    if (avx2_) return forces_avx2(*this, b);
+    if (avx2_) {
+      const Status s = forces_avx2(*this, b);
+      if (s == Status::ok && step_bounds_mode(b)) steps_avx2(*this, b);
+      return s;
+    }
 #endif
-    return internal_forces_e1(b);
+    const Status s = internal_forces_e1(b);
+    if (s == Status::ok && step_bounds_mode(b)) exact_steps_pass(b);
+    return s;
   }
 
 #if WEFT_HEX8_AVX2
@@ -764,7 +771,26 @@ class Hex8 final : public weft::Element {
                                                                       ElementBlock& b) {
     return h.internal_forces_e1(b);
   }
+  /// exact_steps_pass() compiled for AVX2 in the same way.
+  __attribute__((target("avx2"), flatten)) static void steps_avx2(const Hex8& h, ElementBlock& b) {
+    h.exact_steps_pass(b);
+  }
 #endif
+
+  /// Pass 4 of ELFORM 1 with step_min_only, after internal_forces_e1(): the exact steps where
+  /// an element could set the block's minimum (exact_steps_where_needed()). Its scratch as
+  /// internal_forces_e1() laid it out; sig_old is free now (pass 3 was its last reader): it
+  /// holds the list of those elements.
+  [[gnu::flatten]] void exact_steps_pass(ElementBlock& b) const {
+    const int32_t n = b.n;
+    double* deps = b.scratch;
+    double* sig_old = deps + 6 * n;
+    const double* snd = sig_old + 6 * n;
+    double* fallback_alive = sig_old + 7 * n;
+    const double* geo = fallback_alive + n;
+    const uint8_t* alive = b.alive ? b.alive : reinterpret_cast<const uint8_t*>(fallback_alive);
+    exact_steps_where_needed<kLanes>(b, alive, deps, snd, geo, reinterpret_cast<int32_t*>(sig_old));
+  }
 
   [[gnu::flatten]] Status internal_forces_e1(ElementBlock& b) const {
     const int32_t n = b.n;
@@ -818,12 +844,7 @@ class Hex8 final : public weft::Element {
     for (int32_t e0 = 0; e0 < n; e0 += kLanes)
       force_pack<kLanes>(b, e0, std::min<int32_t>(kLanes, n - e0), alive, deps, sig_old, snd, geo,
                          xv);
-
-    // Pass 4 (step_min_only): pass 3 wrote bounds of the steps; the exact step only where an
-    // element's lower bound does not clear the block's smallest upper bound. deps is free now
-    // (pass 3 was its last reader): it holds the list of those elements.
-    if (step_bounds_mode(b))
-      exact_steps_where_needed<kLanes>(b, alive, snd, geo, reinterpret_cast<int32_t*>(deps));
+    // Pass 4 (step_min_only): exact_steps_pass(), called by internal_forces().
     return Status::ok;
   }
 
@@ -920,8 +941,8 @@ class Hex8 final : public weft::Element {
   /// one element at a time. Spare and dead lanes are computed and not used.
   template <int W>
   [[gnu::flatten, gnu::always_inline]] inline void force_pack(ElementBlock& b, int32_t e0, int32_t m, const uint8_t* alive,
-                  const double* deps, const double* sig_old, const double* snd,
-                  double* geo, const weft_hex8::Pack<W>* xv) const {
+                  double* deps, const double* sig_old, const double* snd,
+                  const double* geo, const weft_hex8::Pack<W>* xv) const {
     using P = weft_hex8::Pack<W>;
     const double dt = b.dt;
     const bool hg = qm_ > 0.0;
@@ -1059,11 +1080,12 @@ class Hex8 final : public weft::Element {
     if (bounds) {
       P lo, hi;
       step_bounds_pack<W>(sums, pvn, pc, ptrd, plv, lo, hi);
+      // Kept for pass 4 where nothing reads them any more: the upper bound in the element's
+      // stable_dt, the lower one over its strain increment (this lane's last read was above).
       for (int l = 0; l < m; ++l)
         if (live[l]) {
-          double* gs = geo + kScGeo * (e0 + l);
-          gs[kScLo] = lo[l];
-          gs[kScHi] = hi[l];
+          b.stable_dt[e0 + l] = hi[l];
+          deps[6 * (e0 + l)] = lo[l];
         }
     } else {
       if (pack_start) stable_step_start_pack<W>(sums, pvn, pc, ptrd, plv, live, starts);
@@ -1788,7 +1810,8 @@ class Hex8 final : public weft::Element {
       }
   }
 
-  /// Pass 3 wrote bounds (step_bounds_pack()) into geo: here M = the block's smallest upper
+  /// Pass 3 wrote bounds (step_bounds_pack()), the upper one of element e in stable_dt[e], the
+  /// lower one in lo[6 e] (over its strain increment): here M = the block's smallest upper
   /// bound times sqrt(mass scale) (as pick_dt() scales), and every live element whose lower
   /// bound, scaled the same, is not strictly above M (1 + 1e-12) gets its exact step; the
   /// others keep their lower bound. The block's smallest exact step is <= M (its element's
@@ -1797,9 +1820,9 @@ class Hex8 final : public weft::Element {
   /// pick_dt()'s product with step_scale: the block's minimum and the element attaining it are
   /// those of all-exact steps, to the bit. list: room for b.n indices.
   template <int W>
-  [[gnu::flatten, gnu::always_inline]] inline void exact_steps_where_needed(
-      ElementBlock& b, const uint8_t* alive, const double* snd, const double* geo,
-      int32_t* list) const {
+  void exact_steps_where_needed(
+      ElementBlock& b, const uint8_t* alive, const double* lo, const double* snd,
+      const double* geo, int32_t* list) const {
     const int32_t n = b.n;
     auto scale = [&b](int32_t e) {
       const double ms = b.mass_scale ? b.mass_scale[e] : 1.0;
@@ -1807,20 +1830,20 @@ class Hex8 final : public weft::Element {
     };
     double mlim = std::numeric_limits<double>::infinity();
     for (int32_t e = 0; e < n; ++e)
-      if (alive[e]) mlim = std::min(mlim, geo[kScGeo * e + kScHi] * scale(e));
+      if (alive[e]) mlim = std::min(mlim, b.stable_dt[e] * scale(e));
     const double thr = mlim * (1.0 + 1e-12);
     int32_t k = 0;
     for (int32_t e = 0; e < n; ++e) {
       if (!alive[e]) continue;
-      const double* gs = geo + kScGeo * e;
+      const double lo_e = lo[6 * e];
       if (step_bound_hook_ != 0) {  // test hook: the bound itself everywhere
-        b.stable_dt[e] = step_bound_hook_ == 1 ? gs[kScLo] : gs[kScHi];
+        if (step_bound_hook_ == 1) b.stable_dt[e] = lo_e;
         continue;
       }
-      if (gs[kScLo] * scale(e) > thr)
-        b.stable_dt[e] = gs[kScLo];
+      if (lo_e * scale(e) > thr)
+        b.stable_dt[e] = lo_e;
       else
-        list[k++] = e;
+        list[k++] = e;  // its upper bound in stable_dt until exact_step_pack() writes the step
     }
     for (int32_t j = 0; j < k; j += W)
       exact_step_pack<W>(b, list + j, std::min<int32_t>(W, k - j), snd, geo);
