@@ -191,6 +191,9 @@ class PenaltySurface final : public weft::Contact {
     add("WARM", "weft only, not a deck field: 1 = force() projects each slave node's segment of "
                   "the last cycle first, so the bounds pass over more of its other candidates; "
                   "0 = in list order; time, not results", "flag", 0.0, 1.0, 1.0);
+    add("CUT", "weft only, not a deck field: 1 = a full search cuts a candidate list of more "
+                 "than 4 x DEPTH segments to those of least distance bound, unprojected; 0 = to "
+                 "those of least distance (projected); time, not results", "flag", 0.0, 1.0, 1.0);
     add("FRCFRQ", "cycles between friction updates (refused by the reader unless 1: weft updates every cycle)", "count", 0.0,
           inf, 1.0);
     // *CONTROL_CONTACT.
@@ -286,6 +289,7 @@ class PenaltySurface final : public weft::Contact {
     margin_fraction_ = get("MARGIN");
     incremental_ = get("INCR") != 0.0;
     warm_order_ = get("WARM") != 0.0;
+    cut_by_bound_ = get("CUT") != 0.0;
     slsfac_ = get("SLSFAC");
     area_weighted_ = get("PENOPT") >= 4.0;
     if (soft_ == 2) {
@@ -307,13 +311,14 @@ class PenaltySurface final : public weft::Contact {
       std::fprintf(stderr,
                    "penalty_surface: %lld full and %lld incremental searches, %lld boxes and %lld "
                    "lists remade incrementally, %lld list patches, %lld lists remade in force(), "
-                   "%lld projections in force(); eroding fallback: %lld nodes held, %lld of "
-                   "them late catches (held with an offset)\n",
+                   "%lld projections in force(), %lld filling cut lists; eroding fallback: %lld "
+                   "nodes held, %lld of them late catches (held with an offset)\n",
                    static_cast<long long>(stats_.full), static_cast<long long>(stats_.incremental),
                    static_cast<long long>(stats_.reboxed), static_cast<long long>(stats_.relisted),
                    static_cast<long long>(stats_.patched),
                    static_cast<long long>(stats_.force_relisted.load()),
                    static_cast<long long>(stats_.projected),
+                   static_cast<long long>(stats_.list_projected.load()),
                    static_cast<long long>(stats_.fallback_held),
                    static_cast<long long>(stats_.late_caught));
   }
@@ -485,6 +490,7 @@ class PenaltySurface final : public weft::Contact {
     moved_.assign(top, 0);
     disp_.assign(3 * top, 0.0);
     searched_ = false;
+    ++search_epoch_;
     own_ready_ = false;
     grids_.resize(passes_.size());
     moved_grids_.assign(passes_.size(), SegmentGrid{});
@@ -523,6 +529,8 @@ class PenaltySurface final : public weft::Contact {
     if (bsort_ > 0 && s.cycle - last_search_cycle_ >= bsort_) return true;
     double grow_seg = 0.0, change_seg = 0.0, grow_node = 0.0;
     thickness_change(grow_seg, change_seg, grow_node);
+    // force() of this cycle takes these three instead of a second pass (ThicknessChange).
+    thickness_memo_ = {grow_seg, change_seg, grow_node, s.cycle, search_epoch_, true};
     // Most cycles the box of the displacements alone shows that no pair can have used up the
     // margin (motion_bound: an upper bound of frame_motion().total(), one pass over the nodes
     // instead of two); the exact motion is made only where it does not. The same answer
@@ -682,8 +690,38 @@ class PenaltySurface final : public weft::Contact {
     }
   }
 
+  // thickness_change() as needs_search() computed it in this cycle, where it did and no search
+  // came between (issue 9: one pass a cycle over the segments and nodes instead of two). The
+  // three maxima are functions of the current thicknesses and of thickness_at_search_ only:
+  // the core refreshes the thicknesses (refresh_thickness) before its contact loop, never
+  // between a contact's needs_search() and its force(), and search() and bind() change
+  // search_epoch_ whenever thickness_at_search_ may have changed. So the memo holds the same
+  // bits a fresh call would give; anything else (another cycle, another epoch, no
+  // needs_search() since the last force()) computes afresh.
+  struct ThicknessChange {
+    double grow_seg = 0.0, change_seg = 0.0, grow_node = 0.0;
+    int64_t cycle = -1;
+    uint64_t epoch = 0;
+    bool valid = false;
+  };
+  mutable ThicknessChange thickness_memo_;
+  uint64_t search_epoch_ = 0;
+  void cycle_thickness_change(int64_t cycle, double& grow_seg, double& change_seg,
+                              double& grow_node) {
+    const ThicknessChange& m = thickness_memo_;
+    if (m.valid && m.cycle == cycle && m.epoch == search_epoch_) {
+      grow_seg = std::max(grow_seg, m.grow_seg);
+      change_seg = std::max(change_seg, m.change_seg);
+      grow_node = std::max(grow_node, m.grow_node);
+    } else {
+      thickness_change(grow_seg, change_seg, grow_node);
+    }
+    thickness_memo_.valid = false;  // one force() per needs_search()
+  }
+
   weft::Status search(const weft::ContactStep& s) override {
     const double* x = s.nodes.x;
+    ++search_epoch_;  // thickness_at_search_ may change: no memo of thickness_change holds
     // The length scale of the round-off tolerances (the segment choice's rank bins, the
     // bounds' slack): half the smallest edge of the live master segments in the reference
     // configuration, taken at the first search after a bind. Of the current one at every
@@ -1025,6 +1063,7 @@ class PenaltySurface final : public weft::Contact {
     const int64_t full = stats_.full, incremental = stats_.incremental, reboxed = stats_.reboxed,
                   relisted = stats_.relisted, patched = stats_.patched, projected = stats_.projected;
     const int64_t force_relisted = stats_.force_relisted.load();
+    const int64_t list_projected = stats_.list_projected.load();
     const size_t n = static_cast<size_t>(s0.nodes.n_nodes);
     std::vector<double> xw(s0.nodes.x, s0.nodes.x + 3 * n), scratch(3 * n, 0.0);
     weft::ContactStep s = s0;
@@ -1083,6 +1122,7 @@ class PenaltySurface final : public weft::Contact {
     stats_.patched = patched;
     stats_.projected = projected;
     stats_.force_relisted.store(force_relisted);
+    stats_.list_projected.store(list_projected);
     return true;
   }
 
@@ -1117,7 +1157,7 @@ class PenaltySurface final : public weft::Contact {
     // Drift of the keys since the search (the lists' check below).
     d_max_ = std::max(d_max_, std::sqrt(disp2) * (1.0 + 1e-9));
     double grow_seg = 0.0, change_seg = 0.0, grow_node = 0.0;
-    thickness_change(grow_seg, change_seg, grow_node);
+    cycle_thickness_change(s.cycle, grow_seg, change_seg, grow_node);
     const double drift = 2.0 * d_max_ + change_seg;
     // The largest displacement of a segment node from its box position (the growth of a solid
     // face's box below); with full searches only, d_max_ bounds it.
@@ -1655,7 +1695,18 @@ class PenaltySurface final : public weft::Contact {
   static constexpr double kRankBin = 1e-12;
   static constexpr double kInsideBins = 2.0;
   double rank(double score, bool inside) const {
-    return std::floor(score / rank_bin_) + (inside ? kInsideBins : 0.0);
+    return floor_of(score / rank_bin_) + (inside ? kInsideBins : 0.0);
+  }
+  // std::floor without the call into libm (the plugin is built for any x86-64, so floor is not
+  // inlined; rank() runs for every candidate force() looks at: 4 % of the 12-layer bench's
+  // samples, csrch26). Below 2^52 in magnitude the truncation to an integer and back is exact
+  // and gives floor's integer-valued double (for y in (-1, -0.0] floor gives -1.0 or -0.0,
+  // this -1.0 or +0.0: +0.0 and -0.0 compare equal, and ranks are only compared); beyond it,
+  // and for infinities and NaN, std::floor itself.
+  static double floor_of(double y) {
+    if (!(std::abs(y) < 4503599627370496.0)) return std::floor(y);
+    const double t = static_cast<double>(static_cast<int64_t>(y));
+    return t > y ? t - 1.0 : t;
   }
   // Passes of fewer slave nodes run on one thread: a team's start and barrier cost more than
   // the work (the results are the same either way).
@@ -1795,7 +1846,7 @@ class PenaltySurface final : public weft::Contact {
       std::vector<NearBox>& near = near_[omp_get_thread_num()];
 #pragma omp for schedule(dynamic, 64)
       for (int32_t k = p.first; k < p.first + p.count; ++k) {
-        node_candidates(pi, k, x, round_off, near);
+        node_candidates(pi, k, x, round_off, near, !cut_by_bound());
         d_ref_[k] = 0.0;
         left_out_ref_[k] = 0.0;
       }
@@ -1805,8 +1856,21 @@ class PenaltySurface final : public weft::Contact {
   // The candidate list of slave k (pass pi) from the grid of the last search, at the positions
   // x; excluded_[k] = the least key (or key bound) of the in-box segments the cut to K left
   // out (infinity where none was).
+  // A full search's lists cut to K by the key bound instead of the key (issue 9, csrch26):
+  // where more than K boxes hold a node, the K of least bound (box and plane distance less
+  // half_seg, ties to the lower id) are taken unprojected, and excluded_ is the least bound
+  // left out, a lower bound of every left-out key (the fill below already takes the bound for
+  // the boxes it skips). force() checks every cut list against excluded_ before it trusts its
+  // choice, the same check as for a list cut by key, and remakes the list by key
+  // (node_candidates, exact) where the check fails: a list passing it holds the node's choice
+  // over all its in-box segments, as a list cut by key does, so the choice is the same (a
+  // strict order, see force()). The search's fill projected a third of all projections
+  // (cont24). Not for an eroding contact: its fallback (force()) looks at the listed
+  // segments themselves, not only at the choice.
+  bool cut_by_bound() const { return cut_by_bound_ && !eroding_; }
+  bool cut_by_bound_ = true;  // CUT
   void node_candidates(size_t pi, int32_t k, const double* x, double round_off,
-                       std::vector<NearBox>& near) {
+                       std::vector<NearBox>& near, bool exact = true) {
     const Pass& p = passes_[pi];
     const weft::ContactSurface& m = surf_[p.master];
     const weft::ContactSurface& ss = surf_[p.slave];
@@ -1865,7 +1929,18 @@ class PenaltySurface final : public weft::Contact {
       }
       // The least key (or key bound) of the segments left out, for the search trigger.
       double excluded = std::numeric_limits<double>::infinity();
+      int64_t listed_projections = 0;  // WEFT_CONTACT_STATS
+      if (!exact) {
+        for (const NearBox& nb : near) {
+          if (count == max_candidates_) {
+            excluded = nb.bound;  // near is sorted by bound: the least of those left out
+            break;
+          }
+          cand[count++] = nb.segment;
+        }
+      }
       for (const NearBox& nb : near) {
+        if (!exact) break;
         const int32_t g = nb.segment;
         // A full list takes a segment only ahead of its last entry: one whose bound is
         // already no nearer is left unprojected.
@@ -1877,6 +1952,7 @@ class PenaltySurface final : public weft::Contact {
           }
         }
         project_segment(xs, x, m.segments + 4 * g, pr);
+        ++listed_projections;
         const double key = pr.distance - nb.half_seg;
         // Insertion into the list sorted by (key, segment id).
         int32_t pos = count;
@@ -1897,6 +1973,7 @@ class PenaltySurface final : public weft::Contact {
         count = std::min(count + 1, max_candidates_);
       }
       candidate_count_[k] = count;
+      if (listed_projections) stats_.list_projected.fetch_add(listed_projections, std::memory_order_relaxed);
       // Less the round-off of the keys compared.
       excluded_[k] = excluded - 2.0 * round_off;
       // The segments left out (own_drift): every in-box segment not in the list.
@@ -2197,6 +2274,8 @@ class PenaltySurface final : public weft::Contact {
     // Lists remade in force() (a list cut to K that failed its check): the threads count, a
     // relaxed atomic (rare: no cost worth a per-thread count, and no result depends on it).
     std::atomic<int64_t> force_relisted{0};
+    // Projections made to fill lists cut to K (node_candidates: searches and remakes).
+    std::atomic<int64_t> list_projected{0};
   } stats_;
   // force(): what each slave node gives the model this cycle, summed in node order.
   // Depths up to this fraction of the contact thickness (of the segment's size where the
