@@ -1,10 +1,11 @@
 // Counts penalty_surface's searches on the bench's bullet decks (bench/bench_decks.h) and prints
 // each run's CPU time and contact share, for bench/README.md (sections search15 and cont20):
-//   build/bench/bench_searches [LAYERS] [MARGIN] [INCR] [CYCLES] [REPS] [WARM]
+//   build/bench/bench_searches [LAYERS] [MARGIN] [INCR] [CYCLES] [REPS] [WARM] [CUT]
 // LAYERS 3 or 12 runs that deck only (0 or absent: both); MARGIN > 0 replaces the plugin's
 // MARGIN; INCR 0 or 1 sets the incremental search, 2 runs INCR 0 and 1 alternately in this one
 // process (the same-build comparison of search15); CYCLES (default 1000); REPS repeats (default
-// 1); WARM 0 or 1 sets force()'s candidate order (cont21; absent: the plugin's). The plugin prints its search counts (full / incremental searches, lists remade in force())
+// 1); WARM 0 or 1 sets force()'s candidate order (cont21; absent: the plugin's); CUT 0 or 1
+// how a full search cuts lists to 4 x DEPTH (csrch26: by key or by key bound; absent: the plugin's). The plugin prints its search counts (full / incremental searches, lists remade in force())
 // on stderr at the end of each run (WEFT_CONTACT_STATS, set here). The counts of an older build:
 // build this program with that build's plugin source.
 #include <cstdio>
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   const int cycles = argc > 4 ? std::atoi(argv[4]) : 1000;
   const int reps = argc > 5 ? std::atoi(argv[5]) : 1;
   const int warm = argc > 6 ? std::atoi(argv[6]) : -1;
+  const int cut = argc > 7 ? std::atoi(argv[7]) : -1;
   const auto reg = weft::load_registry({WEFT_PLUGIN_BUILD_DIR});
   setenv("WEFT_CONTACT_STATS", "1", 1);
   const std::vector<int> incrs = incr == 2 ? std::vector<int>{0, 1} : std::vector<int>{incr};
@@ -37,6 +39,7 @@ int main(int argc, char** argv) {
           if (margin > 0.0) c.fields.set("MARGIN", margin);
           if (in >= 0) c.fields.set("INCR", in);
           if (warm >= 0) c.fields.set("WARM", warm);
+          if (cut >= 0) c.fields.set("CUT", cut);
         }
         weft::RunOptions o;
         o.write_files = false;
