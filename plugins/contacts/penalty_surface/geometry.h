@@ -320,14 +320,9 @@ class SegmentGrid {
     int64_t c[3];
     for (int d = 0; d < 3; ++d) c[d] = static_cast<int64_t>(std::floor((px[d] - origin_[d]) / cell_));
     const uint64_t h = hash(c[0], c[1], c[2]) & mask_;
-    // The arrays read into locals: f (a push_back) may write memory, so the compiler reloaded
-    // both vectors' data pointers for every box tested (the same boxes, the same tests).
-    const double* boxes = boxes_->data();
-    const int32_t* items = items_.data();
-    const int32_t end = start_[h + 1];
-    for (int32_t it = start_[h]; it < end; ++it) {
-      const int32_t g = items[it];
-      const double* b = boxes + 6 * static_cast<size_t>(g);
+    for (int32_t it = start_[h]; it < start_[h + 1]; ++it) {
+      const int32_t g = items_[it];
+      const double* b = &(*boxes_)[6 * g];
       if (px[0] >= b[0] && px[0] <= b[3] && px[1] >= b[1] && px[1] <= b[4] && px[2] >= b[2] &&
           px[2] <= b[5])
         f(g);

@@ -1695,18 +1695,7 @@ class PenaltySurface final : public weft::Contact {
   static constexpr double kRankBin = 1e-12;
   static constexpr double kInsideBins = 2.0;
   double rank(double score, bool inside) const {
-    return floor_of(score / rank_bin_) + (inside ? kInsideBins : 0.0);
-  }
-  // std::floor without the call into libm (the plugin is built for any x86-64, so floor is not
-  // inlined; rank() runs for every candidate force() looks at: 4 % of the 12-layer bench's
-  // samples, csrch26). Below 2^52 in magnitude the truncation to an integer and back is exact
-  // and gives floor's integer-valued double (for y in (-1, -0.0] floor gives -1.0 or -0.0,
-  // this -1.0 or +0.0: +0.0 and -0.0 compare equal, and ranks are only compared); beyond it,
-  // and for infinities and NaN, std::floor itself.
-  static double floor_of(double y) {
-    if (!(std::abs(y) < 4503599627370496.0)) return std::floor(y);
-    const double t = static_cast<double>(static_cast<int64_t>(y));
-    return t > y ? t - 1.0 : t;
+    return std::floor(score / rank_bin_) + (inside ? kInsideBins : 0.0);
   }
   // Passes of fewer slave nodes run on one thread: a team's start and barrier cost more than
   // the work (the results are the same either way).
