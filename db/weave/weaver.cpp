@@ -530,6 +530,7 @@ WovenLayer weave(const std::string& recipe_toml, const std::string& recipe_name,
     // The lift stretches the yarns; releasing it turns that work into kinetic energy that the
     // damping takes: the error is reported, not used to stop a relaxation.
     ro.energy_error_limit = 0.0;
+    ro.energy_warning_limit = 0.0;  // nor warned about: a weave's log and --json stay clean
     Relaxed out;
     double settled_since = -1.0;
     int64_t last_check = -1;

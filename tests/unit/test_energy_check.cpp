@@ -242,3 +242,19 @@ TEST(EnergyCheck, a_restored_check_continues_as_the_uninterrupted_one) {
   EXPECT_EQ(limits.growth_limit(), 0.0);
   EXPECT_EQ(limits.warned_cycle(), whole.warned_cycle()) << "a warning given stays given";
 }
+
+// A run with the stop off (limit 0: the weaver's runs) saved and restarted with a limit: the
+// restarted check must judge against the new limit from its own outputs on, not carry a stretch
+// "above 0" that began at the saved run's first output (which stopped a restarted weave at once).
+TEST(EnergyCheck, restart_with_a_limit_after_a_run_without_one_does_not_stop_at_once) {
+  weft::EnergyCheck off(1e-9, 0.0);
+  for (int64_t cycle = 0; cycle <= 100; cycle += 10) off.observe(at(100.0, 1e-3, 100.0), {}, cycle);
+  EXPECT_FALSE(off.exceeded());
+  weft::EnergyCheck restarted = off;  // the run state's bytes
+  restarted.set_limits(weft::EnergyLimits{0.1, 0.01, 0.05});
+  restarted.observe(at(100.0, 1e-3, 100.0), {}, 110);
+  EXPECT_FALSE(restarted.stop()) << "error 1e-5 against a stop limit of 0.1";
+  // ...while a lasting error above the new limit still stops it.
+  for (int64_t cycle = 120; cycle <= 160; cycle += 10) restarted.observe(at(100.0, 30.0, 100.0), {}, cycle);
+  EXPECT_TRUE(restarted.exceeded());
+}

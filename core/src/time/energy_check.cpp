@@ -34,7 +34,9 @@ double EnergyCheck::observe(const Energies& e, const std::vector<double>& contac
   max_abs_ = std::max(max_abs_, a);
   // Persistence of the stop and the warning: the first cycle of the stretch above each limit.
   // (A NaN-free error; an infinite one is above every limit.)
-  if (!(a <= limit_)) {
+  // With the stop off (limit 0) no stretch is kept: a state saved so (the weaver's runs) and
+  // restarted with a limit must not carry a stretch "above 0" that began at its first output.
+  if (limit_ > 0.0 && !(a <= limit_)) {
     if (over_since_ < 0) over_since_ = cycle;
   } else {
     over_since_ = -1;

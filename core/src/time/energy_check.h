@@ -61,6 +61,10 @@ class EnergyCheck {
   // The limits of this run (a restored check keeps what it measured and takes the limits of
   // the run it goes on in: the restart's deck or command line may have changed them).
   void set_limits(const EnergyLimits& l) {
+    // A restart with other limits than the saved run's judges its stretches afresh: a stretch
+    // above the old limit says nothing about the new one.
+    if (l.stop != limit_) over_since_ = -1;
+    if (l.warn != warn_limit_) warn_since_ = -1;
     limit_ = l.stop;
     warn_limit_ = l.warn;
     growth_limit_ = l.growth;

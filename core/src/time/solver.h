@@ -26,7 +26,7 @@ struct RunOptions {
   int64_t block_size = 128;     // elements per kernel call
   // The energy check's limits (time/energy_check.h: |energy error| is energy made or lost
   // relative to the largest energy the run has seen): stop, warning, growth; <= 0: never.
-  // Unset: the deck's *WEFT_ENERGY_CHECK, else EnergyLimits' defaults (0.1, 0.01, 0.01).
+  // Unset: the deck's *WEFT_ENERGY_CHECK, else EnergyLimits' defaults (0.1, 0.01, 0.05).
   std::optional<double> energy_error_limit, energy_warning_limit, energy_growth_limit;
   // Global step check (Solver::run): estimate the critical step of the assembled model at the
   // first cycle and lower the element steps where they lie above it; every step_check_interval
