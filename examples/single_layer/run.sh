@@ -64,25 +64,9 @@ done
 mkdir -p "$out" "$(dirname "$library")"
 out="$(cd "$out" && pwd)"
 
-# The layer: woven once and kept in the library; woven again when the recipe changed or when the
-# stored layer was woven by another weaver version (its report's weaver_version; none: 1), since
-# the same recipe then gives another layer.
-want_hash="$(sha256sum "$recipe" | cut -d' ' -f1)"
-shown="$("$bin/weft-layers" --db "$library" --json show "$name" 2>/dev/null || true)"
-have_hash="$(printf '%s\n' "$shown" | sed -n 's/^ *"recipe_hash": *"\([0-9a-f]*\)".*/\1/p')"
-have_ver="$(printf '%s\n' "$shown" | sed -n 's/^ *"weaver_version": *\([0-9]*\).*/\1/p' | head -1)"
-[ -n "$have_hash" ] && [ -z "$have_ver" ] && have_ver=1
-want_ver="$("$bin/weft-layers" --json version | sed -n 's/^ *"weaver_version": *\([0-9]*\).*/\1/p')"
-if [ "$have_hash" != "$want_hash" ] || [ "$have_ver" != "$want_ver" ]; then
-  why="(minutes for the full layer)"
-  [ -n "$have_hash" ] && [ "$have_hash" = "$want_hash" ] &&
-    why="again: the stored one is of weaver version $have_ver, this weaver is $want_ver"
-  echo "run.sh: weaving $name from $(basename "$recipe") into $library $why"
-  replace=""; [ -n "$have_hash" ] && replace="--replace"
-  "$bin/weft-layers" --db "$library" weave "$recipe" --name "$name" --quiet $replace
-else
-  echo "run.sh: layer $name from $library (recipe and weaver version $have_ver unchanged)"
-fi
+# The layer: woven once and kept in the library (weave_once.sh says when it is woven again).
+. "$here/weave_once.sh"
+weave_once run.sh "$bin" "$library" "$recipe" "$name"
 "$bin/weft-layers" --db "$library" export "$name" --out "$out/layer.k"
 "$bin/weft-layers" --db "$library" --json show "$name" > "$out/layer.json"
 

@@ -32,18 +32,9 @@ out="$root/out/single_layer_gap"
 [ -x "$bin/weft-layers" ] || { echo "prepare.sh: $bin/weft-layers not found" >&2; exit 2; }
 mkdir -p "$out" "$(dirname "$library")"
 
-# Woven again when the recipe or the weaver version changed (run.sh's rule, so both share a layer).
-want_hash="$(sha256sum "$recipe" | cut -d' ' -f1)"
-shown="$("$bin/weft-layers" --db "$library" --json show "$name" 2>/dev/null || true)"
-have_hash="$(printf '%s\n' "$shown" | sed -n 's/^ *"recipe_hash": *"\([0-9a-f]*\)".*/\1/p')"
-have_ver="$(printf '%s\n' "$shown" | sed -n 's/^ *"weaver_version": *\([0-9]*\).*/\1/p' | head -1)"
-[ -n "$have_hash" ] && [ -z "$have_ver" ] && have_ver=1
-want_ver="$("$bin/weft-layers" --json version | sed -n 's/^ *"weaver_version": *\([0-9]*\).*/\1/p')"
-if [ "$have_hash" != "$want_hash" ] || [ "$have_ver" != "$want_ver" ]; then
-  echo "prepare.sh: weaving $name into $library"
-  replace=""; [ -n "$have_hash" ] && replace="--replace"
-  "$bin/weft-layers" --db "$library" weave "$recipe" --name "$name" --quiet $replace
-fi
+# Woven once, by run.sh's rule (weave_once.sh), so both share the stored layer.
+. "$root/examples/single_layer/weave_once.sh"
+weave_once prepare.sh "$bin" "$library" "$recipe" "$name"
 "$bin/weft-layers" --db "$library" export "$name" --out "$out/layer.k.tmp"
 "$bin/weft-layers" --db "$library" --json show "$name" > "$out/layer.json.tmp"
 
