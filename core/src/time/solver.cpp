@@ -169,9 +169,6 @@ struct Solver::Impl {
   std::vector<ContactRun> contacts;
   std::vector<std::string> run_warnings;  // warnings of the run itself (RunResult::warnings)
   std::vector<double> f_con;           // contact forces of this cycle [3n]
-  // f_ext has held only the zeros of its setup so far (body_forces never wrote it), and f_con
-  // does while there are no contacts: update_velocities then reads neither.
-  bool f_ext_written = false;
   double contact_dt = std::numeric_limits<double>::infinity();
   int64_t contact_dt_id = 0;
   bool surfaces_dirty = false;         // an element eroded: rebuild contact surfaces
@@ -1263,22 +1260,7 @@ void Solver::Impl::update_velocities(double dt_avg, bool want_ke) {
   const bool damped = damp[0] > 0.0 || damp[1] > 0.0 || damp[2] > 0.0;
   if (damped && v_damp.size() != v.size()) v_damp.assign(v.size(), 0.0);
   if (damped) v_damp = v;
-  if (!ties && !damped && !f_ext_written && contacts.empty()) {
-    // As the next loop where f_ext and f_con are all +0: f_ext[j] + f_con[j] is +0, so the
-    // same operations on the same values, without two of the six arrays' memory traffic.
-#pragma omp parallel for schedule(static)
-    for (int64_t i = 0; i < nn; ++i) {
-      const double mi = m[i];
-      const double inv_m = mi > 0.0 ? 1.0 / mi : 0.0;
-      for (int k = 0; k < 3; ++k) {
-        const int64_t j = 3 * i + k;
-        const double aj = (0.0 - f_int[j] + 0.0) * inv_m;
-        const double vj = v[j] + dt_avg * aj;
-        a[j] = aj;
-        v[j] = fixed[j] ? 0.0 : vj;
-      }
-    }
-  } else if (!ties && !damped) {
+  if (!ties && !damped) {
     // The common case without the per-dof tests of the general loop below: the same
     // expressions (the "+ 0.0" of the absent tie force included, so a -0 sum turns +0 as
     // there), a held dof set by a select.
@@ -2135,7 +2117,6 @@ Status Solver::Impl::contact_forces(std::string& why) {
 // SF = 9.81 on *LOAD_BODY_Z is gravity pulling towards -z.
 void Solver::Impl::body_forces() {
   if (body_loads.empty() && !loads.has_forces()) return;
-  f_ext_written = true;
   std::fill(f_ext.begin(), f_ext.end(), 0.0);
   for (const auto& bl : body_loads) {
     const double acc = bl.sf * bl.curve->eval(t);
